@@ -50,6 +50,10 @@ pub struct GearPair {
     approach_length: f64,
 }
 
+/// Root fillet radius of the basic rack rho_fP / mn for the undercut check: ISO 53
+/// profile A (0.38); assumption for other racks (B 0.30, C 0.25, D 0.39 differ little).
+const RHO_FP_OVER_MN: f64 = 0.38;
+
 /// Involute function inv(a) = tan a - a.
 pub(crate) fn involute(a: f64) -> f64 {
     a.tan() - a
@@ -177,6 +181,21 @@ impl GearPair {
         let da1 = d1 + 2.0 * spec.mn * (1.0 + spec.x1);
         let da2 = d2 + 2.0 * spec.mn * (1.0 + spec.x2);
         let p_bt = PI * mt * alpha_t.cos();
+        // Undercut in generation by the basic rack: the straight flank of the tool may
+        // reach the base-circle limit only with x >= h / mn - z sin²(alpha_t) / (2 cos beta)
+        // (DIN 3960), h = hfP - rho_fP (1 - sin alpha_n) its height above the datum line.
+        let h_straight = spec.hfp - RHO_FP_OVER_MN * spec.mn * (1.0 - spec.alpha_n.sin());
+        let st2 = alpha_t.sin().powi(2);
+        for (name, z, x) in [("x1", z1, spec.x1), ("x2", z2, spec.x2)] {
+            let x_min = h_straight / spec.mn - z * st2 / (2.0 * cb);
+            if x < x_min - 1e-12 {
+                return Err(GearError::Geometry {
+                    quantity: name,
+                    value: x,
+                    reason: "profile shift below the undercut limit for this number of teeth",
+                });
+            }
+        }
         let ra1 = 0.5 * da1;
         let ra2 = 0.5 * da2;
         let rb1 = 0.5 * db1;
@@ -426,10 +445,13 @@ mod tests {
 
     #[test]
     fn rejects_interference() {
-        // Five-tooth pinions: the mating tip reaches past the base circle.
+        // A 10-tooth pinion shifted clear of undercut against a 100-tooth gear with a
+        // large negative shift: the gear's tip reaches past the pinion's base tangency.
         let mut s = spur20();
-        s.z1 = 5;
-        s.z2 = 5;
+        s.z1 = 10;
+        s.z2 = 100;
+        s.x1 = 0.45;
+        s.x2 = -1.0;
         assert!(matches!(
             GearPair::new(s),
             Err(GearError::Geometry {
@@ -437,6 +459,21 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    #[test]
+    fn rejects_undercut() -> Result<(), GearError> {
+        // 12 teeth unshifted: x_min = 1 - 12 sin²(20 deg) / 2 = 0.298 (straight flank
+        // height 1.25 - 0.38 (1 - sin 20 deg) = 1.0 mn).
+        let mut s = spur20();
+        s.z1 = 12;
+        match GearPair::new(s) {
+            Err(GearError::Geometry { quantity, .. }) => assert_eq!(quantity, "x1"),
+            other => panic!("expected undercut, got {other:?}"),
+        }
+        s.x1 = 0.31;
+        GearPair::new(s)?;
+        Ok(())
     }
 
     #[test]

@@ -1,11 +1,16 @@
-//! ISO 6336 helical gear pair for the traction drive of a motor car.
+//! The traction transmission of a motor car: ISO 6336 helical gear pair, traction
+//! motor, speed controller and flexible coupling.
 //!
 //! * [`GearPair`]: validated geometry (pressure angles, diameters, centre distance,
 //!   contact and overlap ratios), ISO 6336-1 method B mesh stiffness and the
 //!   ISO 6336-2 nominal contact stress.
 //! * [`MeshParams`] and [`mesh_force`]: the allocation-free mesh force element used in
-//!   the time loop (time-varying stiffness from the contact-line length in the plane of
-//!   action, backlash dead zone, viscous damping and Coulomb tooth friction).
+//!   the time loop (time-varying stiffness by slices across the face with the
+//!   single-pair stiffness varying along the path of contact, backlash dead zone,
+//!   viscous damping, Coulomb tooth friction), its dynamic transmission error with the
+//!   gearbox housing, contact state and contact stresses.
+//! * [`TractionMotor`], [`SpeedController`], [`Coupling`]: the torque–speed envelope,
+//!   the PI speed control with anti-windup and the torsional coupling to the pinion.
 //!
 //! Units are SI (m, rad, N, Pa) everywhere except the ISO stiffness values, which keep
 //! the standard's N/(mm µm); [`GearPair::mesh_stiffness`] converts to N/m.
@@ -17,10 +22,12 @@ mod geometry;
 mod mesh;
 mod stiffness;
 mod stress;
+mod traction;
 
 pub use geometry::{GearPair, GearSpec};
 pub use mesh::{mesh_force, mesh_forces, Flank, MeshForce, MeshParams};
 pub use stress::HelixFactorEdition;
+pub use traction::{ControlOutput, Coupling, SpeedController, TractionMotor};
 
 /// Errors of the gear crate. Every variant names the offending argument or quantity.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

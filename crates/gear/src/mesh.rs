@@ -19,8 +19,8 @@
 //! contact and ignores the change of mu with sliding speed and lubrication.
 
 use crate::geometry::GearPair;
-use crate::stiffness::{wrap_phase, SPUR_EPS_BETA};
-use crate::{non_negative, positive, GearError};
+use crate::stiffness::{MeshCycle, SPUR_EPS_BETA};
+use crate::{non_negative, positive, GearError, HelixFactorEdition};
 
 /// Which flank pair is in contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -33,7 +33,24 @@ pub enum Flank {
     Coast,
 }
 
+impl Flank {
+    /// Contact state as a number for recorded histories: 1 drive flank, 0 separated
+    /// (inside the backlash), -1 back (coast) flank.
+    pub fn code(self) -> f64 {
+        match self {
+            Flank::Drive => 1.0,
+            Flank::None => 0.0,
+            Flank::Coast => -1.0,
+        }
+    }
+}
+
 /// Output of [`mesh_force`].
+///
+/// The three generalised torques are the mesh element's whole action on the rotations
+/// it connects (normal force, tooth friction and the stiffness-variation term), in the
+/// senses of [`MeshParams::transmission_error`]: pinion in its forward (driving) sense,
+/// gear and gearbox housing in the gear's forward sense.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MeshForce {
     /// Mesh force along the line of action (N): elastic + damping, signed like delta.
@@ -44,8 +61,24 @@ pub struct MeshForce {
     pub friction_torque_pinion: f64,
     /// Friction torque on the gear in its forward sense (N m).
     pub friction_torque_gear: f64,
+    /// Total torque on the pinion (N m).
+    pub torque_pinion: f64,
+    /// Total torque on the gear wheel (N m).
+    pub torque_gear: f64,
+    /// Total torque on the gearbox housing about the gear axis (N m).
+    pub torque_housing: f64,
     /// Instantaneous mesh stiffness k(phase) (N/m), also given out of contact.
     pub stiffness: f64,
+    /// dk/dphase (N/m per mesh period).
+    pub stiffness_slope: f64,
+    /// Elastic energy stored in the mesh, k (|delta| - gap)² / 2 (J).
+    pub energy: f64,
+    /// ISO 6336-2 nominal contact stress sigma_H0 from |normal| (Pa, Z_beta of 2019).
+    pub stress_nominal: f64,
+    /// Instantaneous Hertzian line-contact stress at the pitch point (Pa): the local
+    /// load intensity there (load shared in proportion to the slice stiffness) on the
+    /// normal-plane relative curvature.
+    pub stress_hertz: f64,
     /// Flank in contact.
     pub flank: Flank,
 }
@@ -53,13 +86,15 @@ pub struct MeshForce {
 /// Precomputed parameters of the mesh force element.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshParams {
+    cycle: MeshCycle,
     k_mean: f64,
-    eps_alpha: f64,
-    eps_beta: f64,
-    pitch_point: f64,
-    p_bt: f64,
-    rho_a: f64,
     line_length: f64,
+    rb1: f64,
+    rb2: f64,
+    /// z2 / (2 pi): mesh periods per radian of gear rotation relative to the housing.
+    periods_per_rad: f64,
+    nominal_coef: f64,
+    hertz_coef: f64,
     gap: f64,
     damping: f64,
     mu: f64,
@@ -89,14 +124,30 @@ impl MeshParams {
         let me = positive("equivalent_mass", equivalent_mass)?;
         let mu = non_negative("mu", mu)?;
         let k_mean = gear.mesh_stiffness();
+        let cycle = MeshCycle::new(gear);
+        let (rb1, rb2) = gear.base_radii();
+        let cbb = gear.beta_b().cos();
+        // Contact-line length per unit of the load weight (m): a full line b / cos(beta_b)
+        // spans eps_beta base pitches of u; a spur line is b long.
+        let per_unit = if cycle.eps_beta < SPUR_EPS_BETA {
+            gear.spec().b
+        } else {
+            gear.spec().b / (cbb * cycle.eps_beta)
+        };
+        let tan_w = gear.alpha_wt().tan();
+        let (rho1, rho2) = (rb1 * tan_w, rb2 * tan_w);
+        let rho_red_n = rho1 * rho2 / (rho1 + rho2) / cbb;
+        let ze = gear.elasticity_factor();
         Ok(Self {
+            cycle,
             k_mean,
-            eps_alpha: gear.eps_alpha(),
-            eps_beta: gear.eps_beta(),
-            pitch_point: gear.approach_length() / gear.base_pitch(),
-            p_bt: gear.base_pitch(),
-            rho_a: gear.start_of_contact(),
             line_length: gear.line_of_action_length(),
+            rb1,
+            rb2,
+            periods_per_rad: f64::from(gear.spec().z2) / (2.0 * std::f64::consts::PI),
+            nominal_coef: gear.nominal_contact_stress(1.0, HelixFactorEdition::Iso2019),
+            // sigma² = Z_E² q / rho, q = (|F| / cos beta_b) w(u_C) / (load per_unit).
+            hertz_coef: ze * ze * cycle.w(cycle.pitch_point) / (cbb * per_unit * rho_red_n),
             gap,
             damping: 2.0 * zeta * (k_mean * me).sqrt(),
             mu,
@@ -114,6 +165,62 @@ impl MeshParams {
         let i2 = positive("inertia_gear", inertia_gear)?;
         let (rb1, rb2) = gear.base_radii();
         Ok(1.0 / (rb1 * rb1 / i1 + rb2 * rb2 / i2))
+    }
+
+    /// Dynamic transmission error (m) from the rotations of pinion, gear and gearbox
+    /// housing (rad), the paper's Eq. 3 in the housing frame:
+    /// DTE = rb1 (theta_p + theta_h) - rb2 (theta_g - theta_h).
+    ///
+    /// `theta_pinion` in the pinion's forward (driving) sense; `theta_gear` and
+    /// `theta_housing` (rotation of the housing about the gear axis) in the gear's
+    /// forward sense. The housing term (rb1 + rb2) theta_h = a_w cos(alpha_wt) theta_h is
+    /// the paper's l1 theta_gb, its sign fixed by these senses. The same linear map
+    /// gives the rate from the angular speeds.
+    pub fn transmission_error(
+        &self,
+        theta_pinion: f64,
+        theta_gear: f64,
+        theta_housing: f64,
+    ) -> f64 {
+        self.rb1 * theta_pinion - self.rb2 * theta_gear + (self.rb1 + self.rb2) * theta_housing
+    }
+
+    /// [`Self::transmission_error`] over arrays of equal length (checked finite).
+    pub fn transmission_errors(
+        &self,
+        theta_pinion: &[f64],
+        theta_gear: &[f64],
+        theta_housing: &[f64],
+    ) -> Result<Vec<f64>, GearError> {
+        let n = theta_pinion.len();
+        for (name, found) in [
+            ("theta_gear", theta_gear.len()),
+            ("theta_housing", theta_housing.len()),
+        ] {
+            if found != n {
+                return Err(GearError::LengthMismatch {
+                    name,
+                    found,
+                    expected: n,
+                });
+            }
+        }
+        for (name, values) in [
+            ("theta_pinion", theta_pinion),
+            ("theta_gear", theta_gear),
+            ("theta_housing", theta_housing),
+        ] {
+            check_entries(name, values, false)?;
+        }
+        Ok((0..n)
+            .map(|k| self.transmission_error(theta_pinion[k], theta_gear[k], theta_housing[k]))
+            .collect())
+    }
+
+    /// Mesh phase (periods) of the gear rotated by `theta_gear` relative to a housing
+    /// rotated by `theta_housing` (rad, gear's forward sense): z2 (theta_g - theta_h) / 2 pi.
+    pub fn phase(&self, theta_gear: f64, theta_housing: f64) -> f64 {
+        self.periods_per_rad * (theta_gear - theta_housing)
     }
 
     /// Mean mesh stiffness (N/m), the ISO 6336-1 value.
@@ -134,84 +241,19 @@ impl MeshParams {
     }
     /// Pitch point position in the mesh cycle (base pitches from the start of contact).
     pub fn pitch_point(&self) -> f64 {
-        self.pitch_point
+        self.cycle.pitch_point
+    }
+    /// Base radii (rb1, rb2) (m).
+    pub fn base_radii(&self) -> (f64, f64) {
+        (self.rb1, self.rb2)
     }
 
     /// Time-varying mesh stiffness k(phase) (N/m); same as [`GearPair::mesh_stiffness_at`].
     pub fn stiffness(&self, phase: f64) -> f64 {
-        self.pattern(phase).stiffness
-    }
-
-    /// Contact pattern at `phase`: stiffness and the load-weighted friction sums.
-    fn pattern(&self, phase: f64) -> Pattern {
-        let p = wrap_phase(phase);
-        let (ea, eb, uc) = (self.eps_alpha, self.eps_beta, self.pitch_point);
-        // Pinion-side distance T1P of a contact point at transverse position u.
-        let rho = |u: f64| self.rho_a + u * self.p_bt;
-        let mut pat = Pattern::default();
-        if eb < SPUR_EPS_BETA {
-            let j_min = (p - ea).floor() as i64;
-            for j in j_min..=(p.floor() as i64) {
-                let s0 = p - j as f64;
-                if (0.0..ea).contains(&s0) {
-                    let sg = sign(s0 - uc);
-                    pat.weight += 1.0;
-                    pat.signed += sg;
-                    pat.signed_rho += sg * rho(s0);
-                }
-            }
-            pat.stiffness = self.k_mean * pat.weight / ea;
-        } else {
-            let j_min = (p - ea).ceil() as i64;
-            let j_max = (p + eb).floor() as i64;
-            for j in j_min..=j_max {
-                let s0 = p - j as f64;
-                let lo = s0.max(0.0);
-                let hi = (s0 + eb).min(ea);
-                if hi <= lo {
-                    continue;
-                }
-                pat.weight += hi - lo;
-                // Approach part [lo, min(hi, uc)], recess part [max(lo, uc), hi].
-                let (a_hi, r_lo) = (hi.min(uc), lo.max(uc));
-                if a_hi > lo {
-                    pat.signed -= a_hi - lo;
-                    pat.signed_rho -= (a_hi - lo) * rho(0.5 * (lo + a_hi));
-                }
-                if hi > r_lo {
-                    pat.signed += hi - r_lo;
-                    pat.signed_rho += (hi - r_lo) * rho(0.5 * (r_lo + hi));
-                }
-            }
-            pat.stiffness = self.k_mean * pat.weight / (eb * ea);
-        }
-        pat
+        self.k_mean * self.cycle.pattern(phase).stiffness
     }
 }
 
-/// Sums over the contact lines at one phase (weights in base pitches, or lines for spur).
-#[derive(Debug, Default, Clone, Copy)]
-struct Pattern {
-    stiffness: f64,
-    weight: f64,
-    signed: f64,
-    signed_rho: f64,
-}
-
-/// Sign with sign(0) = 0, so a line exactly at the pitch point carries no friction.
-fn sign(v: f64) -> f64 {
-    if v > 0.0 {
-        1.0
-    } else if v < 0.0 {
-        -1.0
-    } else {
-        0.0
-    }
-}
-
-/// Mesh force at transmission error `delta` (m), its rate `delta_dot` (m/s) and mesh
-/// `phase` (mesh periods, see [`GearPair::contact_line_length`]). Allocation-free.
-///
 /// Every entry of `values` finite (and non-negative when `non_negative`), else an error
 /// naming the first offending one.
 pub(crate) fn check_entries(
@@ -237,25 +279,14 @@ pub(crate) fn check_entries(
 
 /// [`mesh_force`] over arrays (for recorded histories and for the Python API), checking
 /// every entry: a NaN transmission error would otherwise read as "in the backlash".
-/// Writes the normal force, the friction force and the stiffness of each sample.
-#[allow(clippy::too_many_arguments)]
 pub fn mesh_forces(
     params: &MeshParams,
     delta: &[f64],
     delta_dot: &[f64],
     phase: &[f64],
-    normal: &mut [f64],
-    friction: &mut [f64],
-    stiffness: &mut [f64],
-) -> Result<(), GearError> {
+) -> Result<Vec<MeshForce>, GearError> {
     let n = delta.len();
-    for (name, found) in [
-        ("delta_dot", delta_dot.len()),
-        ("phase", phase.len()),
-        ("normal", normal.len()),
-        ("friction", friction.len()),
-        ("stiffness", stiffness.len()),
-    ] {
+    for (name, found) in [("delta_dot", delta_dot.len()), ("phase", phase.len())] {
         if found != n {
             return Err(GearError::LengthMismatch {
                 name,
@@ -267,21 +298,24 @@ pub fn mesh_forces(
     for (name, values) in [("delta", delta), ("delta_dot", delta_dot), ("phase", phase)] {
         check_entries(name, values, false)?;
     }
-    for k in 0..n {
-        let f = mesh_force(delta[k], delta_dot[k], phase[k], params);
-        normal[k] = f.normal;
-        friction[k] = f.friction;
-        stiffness[k] = f.stiffness;
-    }
-    Ok(())
+    Ok((0..n)
+        .map(|k| mesh_force(delta[k], delta_dot[k], phase[k], params))
+        .collect())
 }
 
+/// Mesh force at transmission error `delta` (m), its rate `delta_dot` (m/s) and mesh
+/// `phase` (mesh periods, see [`GearPair::contact_line_length`]). Allocation-free.
+///
 /// Backlash dead zone: zero force for |delta| <= gap; outside,
 /// normal = k(phase) (delta ∓ gap) + c delta_dot (damping only in contact; the damping
 /// term may make the total momentarily tensile, as in the usual linear dead-zone model).
-/// Friction: see the module documentation.
+/// The stiffness-variation term -(1/2) k'(phase) overlap² z2 / (2 pi) acts on gear and
+/// housing (phase = z2 (theta_g - theta_h) / 2 pi), so that with damping and friction
+/// off the element is conservative. Friction: see the module documentation.
 pub fn mesh_force(delta: f64, delta_dot: f64, phase: f64, params: &MeshParams) -> MeshForce {
-    let pat = params.pattern(phase);
+    let pat = params.cycle.pattern(phase);
+    let stiffness = params.k_mean * pat.stiffness;
+    let stiffness_slope = params.k_mean * pat.slope;
     let (flank, overlap) = if delta > params.gap {
         (Flank::Drive, delta - params.gap)
     } else if delta < -params.gap {
@@ -295,25 +329,51 @@ pub fn mesh_force(delta: f64, delta_dot: f64, phase: f64, params: &MeshParams) -
             friction: 0.0,
             friction_torque_pinion: 0.0,
             friction_torque_gear: 0.0,
-            stiffness: pat.stiffness,
+            torque_pinion: 0.0,
+            torque_gear: 0.0,
+            torque_housing: 0.0,
+            stiffness,
+            stiffness_slope,
+            energy: 0.0,
+            stress_nominal: 0.0,
+            stress_hertz: 0.0,
             flank,
         };
     }
-    let normal = pat.stiffness * overlap + params.damping * delta_dot;
+    let normal = stiffness * overlap + params.damping * delta_dot;
     let (mut friction, mut tp, mut tg) = (0.0, 0.0, 0.0);
-    if params.mu > 0.0 && pat.weight > 0.0 {
-        let f = params.mu * normal.abs() / pat.weight;
+    if params.mu > 0.0 && pat.load > 0.0 {
+        let f = params.mu * normal.abs() / pat.load;
         friction = f * pat.signed;
         // Pinion: moment arm T1P against its forward sense; gear: arm T2P = T1T2 - T1P.
         tp = -f * pat.signed_rho;
         tg = f * (params.line_length * pat.signed - pat.signed_rho);
     }
+    // d energy / d theta_g = (1/2) k' overlap² z2 / (2 pi); the housing gets the opposite.
+    let parametric = -0.5 * stiffness_slope * overlap * overlap * params.periods_per_rad;
+    let n_abs = normal.abs();
+    let stress_hertz = if pat.load > 0.0 {
+        (params.hertz_coef * n_abs / pat.load).sqrt()
+    } else {
+        0.0
+    };
     MeshForce {
         normal,
         friction,
         friction_torque_pinion: tp,
         friction_torque_gear: tg,
-        stiffness: pat.stiffness,
+        torque_pinion: -normal * params.rb1 + tp,
+        torque_gear: normal * params.rb2 + tg + parametric,
+        // The housing carries the pinion bearing: the normal force's moment a_w cos(alpha)
+        // and the friction's a_w sin(alpha) = T1T2 about the gear axis.
+        torque_housing: -normal * (params.rb1 + params.rb2)
+            - params.line_length * friction
+            - parametric,
+        stiffness,
+        stiffness_slope,
+        energy: 0.5 * stiffness * overlap * overlap,
+        stress_nominal: params.nominal_coef * n_abs.sqrt(),
+        stress_hertz,
         flank,
     }
 }
@@ -472,5 +532,78 @@ mod tests {
         }
         assert!(MeshParams::equivalent_mass(&g, 0.0, 1.0).is_err());
         Ok(())
+    }
+
+    #[test]
+    fn torques_are_the_gradient_of_the_mesh_energy() -> Result<(), GearError> {
+        // With damping and friction off the element derives from the potential
+        // V(theta_p, theta_g, theta_h) = k(phase) overlap(DTE)² / 2: each torque is -dV/dq.
+        let (_, p) = params(20e-6, 0.0, 0.0)?;
+        let energy = |q: [f64; 3]| {
+            let d = p.transmission_error(q[0], q[1], q[2]);
+            mesh_force(d, 0.0, p.phase(q[1], q[2]), &p).energy
+        };
+        let (rb1, _) = p.base_radii();
+        for i in 0..200 {
+            let th_g = 0.00173 * i as f64 + 0.0003;
+            let th_h = 1e-4 * (i as f64 * 0.7).sin();
+            // Pinion angle giving a drive-flank overlap of 10 to 70 µm.
+            let over = 40e-6 + 30e-6 * (i as f64 * 0.31).cos();
+            let th_p = (20e-6 + over - p.transmission_error(0.0, th_g, th_h)) / rb1;
+            let q = [th_p, th_g, th_h];
+            let d = p.transmission_error(q[0], q[1], q[2]);
+            let f = mesh_force(d, 0.0, p.phase(q[1], q[2]), &p);
+            assert_eq!(f.flank, Flank::Drive);
+            let torques = [f.torque_pinion, f.torque_gear, f.torque_housing];
+            for (k, t) in torques.iter().enumerate() {
+                let h = 1e-9;
+                let (mut a, mut b) = (q, q);
+                a[k] += h;
+                b[k] -= h;
+                let grad = -(energy(a) - energy(b)) / (2.0 * h);
+                assert!(
+                    (grad - t).abs() < 1e-5 * t.abs().max(1.0),
+                    "{i} {k}: {grad} vs {t}"
+                );
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn hertz_stress_equals_iso_nominal_for_symmetric_spur() -> Result<(), GearError> {
+        // z1 = z2: the pitch point is mid-path, where one pair carries the whole load.
+        // Hertz on the pitch-point curvatures is then ISO's sigma_H0 without Z_eps.
+        let spur = GearPair::new(crate::GearSpec {
+            z1: 24,
+            z2: 24,
+            mn: 3e-3,
+            alpha_n: 20f64.to_radians(),
+            beta: 0.0,
+            b: 30e-3,
+            x1: 0.0,
+            x2: 0.0,
+            hfp: 3.75e-3,
+            youngs_modulus: 206e9,
+            poisson: 0.3,
+        })?;
+        let p = MeshParams::new(&spur, 0.0, 0.0, 0.1, 0.0)?;
+        let f = mesh_force(30e-6, 0.0, p.pitch_point(), &p);
+        let z_eps = spur.contact_ratio_factor();
+        assert!((f.stress_hertz * z_eps / f.stress_nominal - 1.0).abs() < 1e-12);
+        // And the nominal stress is the gear pair's ISO value for this load.
+        let iso = spur.nominal_contact_stress(f.normal, HelixFactorEdition::Iso2019);
+        assert!((f.stress_nominal / iso - 1.0).abs() < 1e-12);
+        // Stress scales with sqrt(F).
+        let g = mesh_force(120e-6, 0.0, p.pitch_point(), &p);
+        assert!((g.stress_hertz / f.stress_hertz - 2.0).abs() < 1e-12);
+        Ok(())
+    }
+
+    #[test]
+    fn flank_codes() {
+        assert_eq!(Flank::Drive.code(), 1.0);
+        assert_eq!(Flank::None.code(), 0.0);
+        assert_eq!(Flank::Coast.code(), -1.0);
     }
 }

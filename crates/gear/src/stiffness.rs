@@ -83,26 +83,28 @@ impl GearPair {
     /// the field of action at the start of contact A on the face end w = 0. Any real
     /// value is accepted (periodic).
     pub fn contact_line_length(&self, phase: f64) -> f64 {
-        let sum = contact_sum(phase, self.eps_alpha(), self.eps_beta());
-        let cbb = self.beta_b().cos();
-        // Each full contact line is b / cos(beta_b) long.
-        sum * self.spec().b / cbb
+        let pat = MeshCycle::new(self).pattern(phase);
+        pat.length * self.spec().b / self.beta_b().cos()
     }
 
-    /// Time-varying mesh stiffness k(phase) (N/m), proportional to the instantaneous
-    /// total contact-line length and normalised so that its mean over a mesh period is
-    /// [`GearPair::mesh_stiffness`]. Assumption: uniform stiffness per unit contact
-    /// length (no tip/root softening, no tip relief). Re-evaluates the ISO formulas on
-    /// every call; in the time loop use [`crate::MeshParams::stiffness`], which caches them.
+    /// Time-varying mesh stiffness k(phase) (N/m): the sum over the contact lines of the
+    /// single-pair stiffness of each face slice (slice method), normalised so that its
+    /// mean over a mesh period is [`GearPair::mesh_stiffness`] (see [`MeshCycle`] for the
+    /// stiffness shape along the path of contact). Re-evaluates the ISO formulas on every
+    /// call; in the time loop use [`crate::MeshParams::stiffness`], which caches them.
     pub fn mesh_stiffness_at(&self, phase: f64) -> f64 {
-        self.mesh_stiffness() * contact_sum(phase, self.eps_alpha(), self.eps_beta())
-            / self.eps_alpha()
+        self.mesh_stiffness() * MeshCycle::new(self).pattern(phase).stiffness
     }
 
     /// [`Self::mesh_stiffness_at`] for every phase of `phase` (checked finite).
     pub fn mesh_stiffness_many(&self, phase: &[f64]) -> Result<Vec<f64>, crate::GearError> {
         crate::mesh::check_entries("phase", phase, false)?;
-        Ok(phase.iter().map(|&p| self.mesh_stiffness_at(p)).collect())
+        let cycle = MeshCycle::new(self);
+        let k = self.mesh_stiffness();
+        Ok(phase
+            .iter()
+            .map(|&p| k * cycle.pattern(p).stiffness)
+            .collect())
     }
 }
 
@@ -117,39 +119,156 @@ pub(crate) fn wrap_phase(phase: f64) -> f64 {
     }
 }
 
-/// Sum over the contact lines of the fraction of each line inside the field of action.
+/// The contact lines of one mesh cycle, in units of the transverse base pitch.
 ///
-/// In units of the base pitch, a contact line at parameter s0 covers transverse
-/// positions [s0, s0 + eps_beta] across the face (s0 at w = 0); the field of action is
-/// [0, eps_alpha]. Lines are one pitch apart, s0 = phase - j. Mean over one period is
-/// exactly eps_alpha, and the sum is constant when eps_beta (or eps_alpha) is an integer.
-pub(crate) fn contact_sum(phase: f64, eps_alpha: f64, eps_beta: f64) -> f64 {
-    let p = wrap_phase(phase);
-    let mut sum = 0.0;
-    if eps_beta < SPUR_EPS_BETA {
-        // Spur: a line is either wholly in contact or not (half-open interval keeps the
-        // period mean exact).
-        let j_min = (p - eps_alpha).floor() as i64;
-        for j in j_min..=(p.floor() as i64) {
-            let s0 = p - j as f64;
-            if (0.0..eps_alpha).contains(&s0) {
-                sum += 1.0;
-            }
+/// A contact line at parameter s0 covers transverse positions u in [s0, s0 + eps_beta]
+/// across the face (s0 at the face end w = 0); the field of action is u in
+/// [0, eps_alpha], the pitch point at u_C. Lines are one pitch apart, s0 = phase - j.
+///
+/// Single-pair stiffness along the path of contact (per unit length of contact line):
+/// w(u) = 1 - c xi², xi = 2 u / eps_alpha - 1, a parabola peaking at 1 mid-path.
+/// Assumption, calibrated to ISO 6336-1: c' is the maximum single-pair stiffness and
+/// c_gamma_alpha = c' (0.75 eps_alpha + 0.25) the mean mesh stiffness; with
+/// c = 0.75 (1 - 1/eps_alpha) the parabola's mean over the path is exactly
+/// c_gamma_alpha / (c' eps_alpha). The edge value 0.25 + 0.75/eps_alpha (0.72 at
+/// eps_alpha = 1.6) lies in the range found by finite-element and potential-energy
+/// studies of tooth-pair stiffness at the tip and root (about 0.5 to 0.8 of the peak).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct MeshCycle {
+    pub(crate) eps_alpha: f64,
+    pub(crate) eps_beta: f64,
+    /// Parabola coefficient c.
+    pub(crate) shape: f64,
+    /// Mean of w over the path of contact, 1 - c/3.
+    pub(crate) mean_w: f64,
+    /// Pitch point u_C.
+    pub(crate) pitch_point: f64,
+    /// T1A (m): pinion-side distance of the start of contact.
+    pub(crate) rho_a: f64,
+    /// Transverse base pitch (m).
+    pub(crate) p_bt: f64,
+}
+
+/// Sums over the contact lines at one phase.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+pub(crate) struct Pattern {
+    /// Total contact-line length in units of one full line (b / cos beta_b).
+    pub(crate) length: f64,
+    /// Mesh stiffness relative to its period mean (mean exactly 1).
+    pub(crate) stiffness: f64,
+    /// d stiffness / d phase (per mesh period), same normalisation.
+    pub(crate) slope: f64,
+    /// Load-sharing weight: sum of the integrals of w over the lines (spur: of w).
+    pub(crate) load: f64,
+    /// Same with approach (before the pitch point) negative and recess positive.
+    pub(crate) signed: f64,
+    /// Same weighted by the pinion-side distance T1 to the contact point (m).
+    pub(crate) signed_rho: f64,
+}
+
+impl MeshCycle {
+    pub(crate) fn new(g: &GearPair) -> Self {
+        let ea = g.eps_alpha();
+        let shape = 0.75 * (1.0 - 1.0 / ea);
+        Self {
+            eps_alpha: ea,
+            eps_beta: g.eps_beta(),
+            shape,
+            mean_w: 1.0 - shape / 3.0,
+            pitch_point: g.approach_length() / g.base_pitch(),
+            rho_a: g.start_of_contact(),
+            p_bt: g.base_pitch(),
         }
-    } else {
-        let j_min = (p - eps_alpha).ceil() as i64;
-        let j_max = (p + eps_beta).floor() as i64;
-        for j in j_min..=j_max {
-            let s0 = p - j as f64;
-            let lo = s0.max(0.0);
-            let hi = (s0 + eps_beta).min(eps_alpha);
-            if hi > lo {
-                sum += hi - lo;
-            }
-        }
-        sum /= eps_beta;
     }
-    sum
+
+    /// Single-pair stiffness shape w(u) (peak 1).
+    pub(crate) fn w(&self, u: f64) -> f64 {
+        let xi = 2.0 * u / self.eps_alpha - 1.0;
+        1.0 - self.shape * xi * xi
+    }
+
+    /// Antiderivative of w.
+    fn w_int(&self, u: f64) -> f64 {
+        let xi = 2.0 * u / self.eps_alpha - 1.0;
+        u - self.shape * self.eps_alpha / 6.0 * xi * xi * xi
+    }
+
+    /// Integral of w(u) rho(u) over [lo, hi] by Simpson's rule, exact for this cubic.
+    fn w_rho_int(&self, lo: f64, hi: f64) -> f64 {
+        let f = |u: f64| self.w(u) * (self.rho_a + u * self.p_bt);
+        (hi - lo) / 6.0 * (f(lo) + 4.0 * f(0.5 * (lo + hi)) + f(hi))
+    }
+
+    /// Contact pattern at `phase` (mesh periods). Allocation-free.
+    pub(crate) fn pattern(&self, phase: f64) -> Pattern {
+        let p = wrap_phase(phase);
+        let (ea, eb, uc) = (self.eps_alpha, self.eps_beta, self.pitch_point);
+        let mut pat = Pattern::default();
+        if eb < SPUR_EPS_BETA {
+            // Spur: a line is wholly in contact or not (the half-open interval keeps the
+            // period mean exact).
+            let j_min = (p - ea).floor() as i64;
+            for j in j_min..=(p.floor() as i64) {
+                let s0 = p - j as f64;
+                if (0.0..ea).contains(&s0) {
+                    let w = self.w(s0);
+                    let sg = sign(s0 - uc);
+                    pat.length += 1.0;
+                    pat.load += w;
+                    pat.slope += -self.shape * 4.0 / ea * (2.0 * s0 / ea - 1.0);
+                    pat.signed += sg * w;
+                    pat.signed_rho += sg * w * (self.rho_a + s0 * self.p_bt);
+                }
+            }
+            pat.stiffness = pat.load / (ea * self.mean_w);
+            pat.slope /= ea * self.mean_w;
+        } else {
+            let j_min = (p - ea).ceil() as i64;
+            let j_max = (p + eb).floor() as i64;
+            for j in j_min..=j_max {
+                let s0 = p - j as f64;
+                let lo = s0.max(0.0);
+                let hi = (s0 + eb).min(ea);
+                if hi <= lo {
+                    continue;
+                }
+                pat.length += hi - lo;
+                pat.load += self.w_int(hi) - self.w_int(lo);
+                // An end moves with the phase unless the field of action clips it.
+                if s0 + eb < ea {
+                    pat.slope += self.w(hi);
+                }
+                if s0 > 0.0 {
+                    pat.slope -= self.w(lo);
+                }
+                // Approach part [lo, min(hi, uc)], recess part [max(lo, uc), hi].
+                let (a_hi, r_lo) = (hi.min(uc), lo.max(uc));
+                if a_hi > lo {
+                    pat.signed -= self.w_int(a_hi) - self.w_int(lo);
+                    pat.signed_rho -= self.w_rho_int(lo, a_hi);
+                }
+                if hi > r_lo {
+                    pat.signed += self.w_int(hi) - self.w_int(r_lo);
+                    pat.signed_rho += self.w_rho_int(r_lo, hi);
+                }
+            }
+            pat.length /= eb;
+            pat.stiffness = pat.load / (eb * ea * self.mean_w);
+            pat.slope /= eb * ea * self.mean_w;
+        }
+        pat
+    }
+}
+
+/// Sign with sign(0) = 0, so a line exactly at the pitch point carries no friction.
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
 }
 
 #[cfg(test)]
@@ -181,8 +300,8 @@ mod tests {
         }
     }
 
-    /// Exact period mean of the piecewise-linear k: split at every breakpoint, where
-    /// midpoints are exact on linear pieces.
+    /// Exact period mean of the piecewise-cubic k: split at every breakpoint (a line
+    /// entering or leaving the field of action), where Simpson's rule is exact.
     fn exact_mean(g: &GearPair) -> f64 {
         let (ea, eb) = (g.eps_alpha(), g.eps_beta());
         let mut br = vec![0.0, 1.0];
@@ -193,8 +312,10 @@ mod tests {
         let mut acc = 0.0;
         for w in br.windows(2) {
             let h = w[1] - w[0];
-            if h > 0.0 {
-                acc += h * g.mesh_stiffness_at(0.5 * (w[0] + w[1]));
+            if h > 1e-12 {
+                let (a, b) = (w[0] + 1e-13, w[1] - 1e-13);
+                let k = |p: f64| g.mesh_stiffness_at(p);
+                acc += h / 6.0 * (k(a) + 4.0 * k(0.5 * (a + b)) + k(b));
             }
         }
         acc
@@ -311,16 +432,60 @@ mod tests {
         Ok(())
     }
 
+    /// The single-pair shape written out independently: peak 1 mid-path, edge value
+    /// 0.25 + 0.75 / eps_alpha.
+    fn shape(u: f64, ea: f64) -> f64 {
+        let edge = 0.25 + 0.75 / ea;
+        let xi = 2.0 * u / ea - 1.0;
+        1.0 - (1.0 - edge) * xi * xi
+    }
+
     #[test]
-    fn spur_is_single_double_rectangular_wave() -> Result<(), GearError> {
+    fn spur_single_and_double_contact() -> Result<(), GearError> {
         let g = GearPair::new(spur(20, 20))?;
         let ea = g.eps_alpha();
-        let k = g.mesh_stiffness();
-        // Double contact for phase < eps_alpha - 1, single afterwards.
-        assert!((g.mesh_stiffness_at(0.5 * (ea - 1.0)) - 2.0 * k / ea).abs() < 1e-6 * k);
-        assert!((g.mesh_stiffness_at(0.5 * ea) - k / ea).abs() < 1e-6 * k);
+        let cp = g.single_stiffness() * 20.0 * 1e6; // c' b in N/m
+                                                    // Mid-path (single contact, z1 = z2 puts it at the pitch point): exactly c' b,
+                                                    // ISO's maximum single-pair stiffness.
+        assert!((g.mesh_stiffness_at(0.5 * ea) / cp - 1.0).abs() < 1e-12);
+        // Double contact: two pairs at u = p and p + 1, each c' b w(u).
+        let p = 0.5 * (ea - 1.0);
+        let two = cp * (shape(p, ea) + shape(p + 1.0, ea));
+        assert!((g.mesh_stiffness_at(p) / two - 1.0).abs() < 1e-12);
+        // Tip/root edge of a single pair.
+        let edge = cp * (shape(0.0, ea) + shape(1.0, ea));
+        assert!((g.mesh_stiffness_at(1e-12) / edge - 1.0).abs() < 1e-9);
         let l = g.contact_line_length(0.5 * ea);
         assert!((l - 20e-3).abs() < 1e-15);
+        Ok(())
+    }
+
+    #[test]
+    fn stiffness_slope_matches_finite_difference() -> Result<(), GearError> {
+        for g in [
+            GearPair::traction_300kmh()?,
+            GearPair::new(spur(23, 61))?,
+            GearPair::new(helical(27.0, 14e-3))?,
+        ] {
+            let cycle = MeshCycle::new(&g);
+            let k = g.mesh_stiffness();
+            let h = 1e-6;
+            for i in 0..997 {
+                let p = (i as f64 + 0.31) / 997.0;
+                let fd =
+                    (cycle.pattern(p + h).stiffness - cycle.pattern(p - h).stiffness) / (2.0 * h);
+                let an = cycle.pattern(p).slope;
+                // Skip the points next to a kink (or a spur jump).
+                let near = cycle.pattern(p + 10.0 * h).slope - cycle.pattern(p - 10.0 * h).slope;
+                if near.abs() < 1e-3 {
+                    assert!(
+                        (fd - an).abs() < 1e-5 * (1.0 + an.abs()),
+                        "{p}: {fd} vs {an}"
+                    );
+                }
+            }
+            assert!(k > 0.0);
+        }
         Ok(())
     }
 }
