@@ -3,6 +3,8 @@
 //! * [`System`]: a first-order ODE x' = f(t, x), dispatched statically (generics, no
 //!   trait objects in the hot path).
 //! * [`Rk4`]: classical fixed-step Runge–Kutta with buffers allocated once.
+//! * [`drivetrain`]: the standalone drive train of one motored axle (motor, coupling,
+//!   gear mesh, wheelset on the rail), the first model built on them.
 //! * [`DormandPrince`]: adaptive Dormand–Prince 5(4) with error control, FSAL, and
 //!   buffers allocated once.
 //!
@@ -13,6 +15,7 @@
 #![warn(missing_docs)]
 
 mod dopri;
+pub mod drivetrain;
 mod rk4;
 
 pub use dopri::{AdaptiveOptions, AdaptiveStats, DormandPrince};
