@@ -1,4 +1,6 @@
-"""Type stubs of the Rust extension module ``railwear._core`` (checked by tests/test_stubs.py)."""
+"""Type stubs of the Rust extension module ``railwear._core`` (checked by tests/test_package.py)."""
+
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -80,8 +82,15 @@ def gear_mesh_force(
     damping_ratio: float,
     equivalent_mass: float,
     mu: float,
-) -> tuple[_F, _F, _F]: ...
+) -> dict[str, _F]: ...
+def gear_transmission_error(
+    spec: dict[str, float | int], theta_pinion: _F, theta_gear: _F, theta_housing: _F
+) -> _F: ...
 def gear_equivalent_mass(
     spec: dict[str, float | int], inertia_pinion: float, inertia_gear: float
 ) -> float: ...
 def gear_contact_stress(spec: dict[str, float | int], normal_force: _F) -> _F: ...
+def drivetrain_preset_crh380a() -> dict[str, Any]: ...
+def drivetrain_simulate(
+    params_dict: dict[str, Any], speed: float, duration: float, dt: float, output_every: int
+) -> dict[str, Any]: ...

@@ -7,7 +7,7 @@ the offending argument, batch index and value attached.
 
 from __future__ import annotations
 
-__all__ = ["RailwearError", "InvalidArgumentError", "ProfileError"]
+__all__ = ["RailwearError", "InvalidArgumentError", "ProfileError", "SimulationError"]
 
 
 class RailwearError(Exception):
@@ -78,4 +78,30 @@ class ProfileError(RailwearError, ValueError):
         super().__init__(message)
         self.path = path
         self.line = line
+        self.index = index
+
+
+class SimulationError(RailwearError):
+    """A time integration failed.
+
+    A state became non-finite (unstable integration), the adaptive step fell below its
+    minimum, or the model met a state it cannot handle (for example a non-positive
+    running speed, wheel lift-off or derailment).
+
+    Parameters
+    ----------
+    message
+        What failed, with the time.
+    time
+        Simulated time of the failure, s.
+    index
+        Index of the first non-finite state, where that is the failure.
+
+    """
+
+    def __init__(
+        self, message: str, *, time: float | None = None, index: int | None = None
+    ) -> None:
+        super().__init__(message)
+        self.time = time
         self.index = index

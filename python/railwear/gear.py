@@ -1,16 +1,23 @@
-"""The motor car's traction gear: ISO 6336 helical gear pair and its mesh force element.
+"""The motor car's traction transmission: helical gear pair, mesh force element, drive train.
 
 The pair's geometry, ISO 6336-1 (method B) mesh stiffness and its variation over the mesh
-cycle, the mesh force element (backlash dead zone, viscous damping, Coulomb tooth
-friction) and the ISO 6336-2 nominal contact stress are computed in Rust (crate
-``railwear-gear``). The mesh phase is in mesh periods (one base pitch of travel along the
-line of action); the dynamic transmission error ``delta`` is measured along the line of
-action, positive when the pinion drives.
+cycle (slices across the face, each with the single-pair stiffness varying along the path
+of contact), the mesh force element (backlash dead zone, viscous damping, Coulomb tooth
+friction, the moments on pinion, gear and gearbox housing), the contact stresses (ISO
+6336-2 nominal and Hertzian) and the standalone drive train (traction motor with its
+torque-speed envelope and PI speed control, flexible coupling, pinion, mesh, gear wheel on
+the wheelset, creep forces against the rail) are computed in Rust (crates
+``railwear-gear`` and ``railwear-vehicle``).
+
+Conventions: the mesh phase is in mesh periods (one base pitch of travel along the line of
+action); the dynamic transmission error ``delta`` is measured along the line of action,
+positive when the pinion drives. Pinion angles are in the pinion's forward (driving) sense,
+gear and housing angles in the gear's (the wheelset's forward rolling).
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 import numpy.typing as npt
@@ -23,10 +30,14 @@ __all__ = [
     "BACKLASH_HALF_GAP",
     "DAMPING_RATIO",
     "TOOTH_FRICTION",
+    "Drivetrain",
+    "DrivetrainResult",
     "GearPair",
     "MeshForces",
     "equivalent_mass",
     "mesh_force",
+    "simulate_drivetrain",
+    "transmission_error",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -115,8 +126,9 @@ class GearPair:
     def mesh_stiffness(self, phase: npt.ArrayLike) -> FloatArray | float:
         """Return the mesh stiffness, N/m, at the mesh phase(s) (mesh periods).
 
-        Periodic, its mean the ISO 6336-1 value, proportional to the total length of the
-        contact lines.
+        Periodic, its mean the ISO 6336-1 value ``c_gamma_alpha b``: the sum over the
+        contact lines of the slice stiffness, which peaks (ISO's c') mid-path and falls
+        parabolically to ``0.25 + 0.75 / eps_alpha`` of the peak at tip and root.
         """
         shape, (ph,) = arrays(phase=phase)
         return shaped(shape, _core.gear_mesh_stiffness(self._spec(), ph))
@@ -139,12 +151,36 @@ class MeshForces:
         Tooth friction force on the pinion, perpendicular to the line of action, N.
     stiffness
         Mesh stiffness at the sample's phase, N/m.
+    stiffness_slope
+        Its derivative with respect to the phase, N/m per mesh period.
+    torque_pinion, torque_gear, torque_housing
+        The element's torques on pinion (its forward sense), gear and gearbox housing
+        (the gear's forward sense), N m: normal force, friction and the
+        stiffness-variation term, so that undamped and frictionless they derive from
+        the mesh energy.
+    energy
+        Elastic energy of the mesh, J.
+    stress_nominal
+        ISO 6336-2 nominal contact stress sigma_H0 from the normal force, Pa.
+    stress_hertz
+        Hertzian line-contact stress at the pitch point from the instantaneous load
+        sharing, Pa.
+    contact_state
+        1 drive flank, 0 separated (inside the backlash), -1 back (coast) flank.
 
     """
 
     normal: FloatArray | float
     friction: FloatArray | float
     stiffness: FloatArray | float
+    stiffness_slope: FloatArray | float
+    torque_pinion: FloatArray | float
+    torque_gear: FloatArray | float
+    torque_housing: FloatArray | float
+    energy: FloatArray | float
+    stress_nominal: FloatArray | float
+    stress_hertz: FloatArray | float
+    contact_state: FloatArray | float
 
 
 def mesh_force(
@@ -162,7 +198,8 @@ def mesh_force(
 
     ``normal = k(phase) (delta -+ gap) + c delta_dot`` outside the backlash dead zone
     ``|delta| <= gap`` (zero inside), ``c = 2 damping_ratio sqrt(k_mean m_e)``; Coulomb
-    tooth friction changes sign at the pitch point.
+    tooth friction changes sign at the pitch point. Returns every output of the element
+    (see :class:`MeshForces`).
 
     Parameters
     ----------
@@ -190,7 +227,35 @@ def mesh_force(
         scalar("equivalent_mass", equivalent_mass),
         scalar("mu", mu),
     )
-    return MeshForces(*(shaped(shape, o) for o in out))
+    return MeshForces(**{name: shaped(shape, v) for name, v in out.items()})
+
+
+def transmission_error(
+    gear: GearPair,
+    theta_pinion: npt.ArrayLike,
+    theta_gear: npt.ArrayLike,
+    theta_housing: npt.ArrayLike = 0.0,
+) -> FloatArray | float:
+    """Dynamic transmission error, m, from the rotations (rad), the paper's Eq. 3.
+
+    ``DTE = rb1 (theta_p + theta_h) - rb2 (theta_g - theta_h)``: the mesh seen from the
+    gearbox housing, which turns by ``theta_h`` about the axle; the housing term
+    ``(rb1 + rb2) theta_h`` is the paper's ``l1 theta_gb``.
+
+    Parameters
+    ----------
+    gear
+        The gear pair (its base radii).
+    theta_pinion
+        Pinion rotation in its forward (driving) sense, rad.
+    theta_gear, theta_housing
+        Gear and housing rotations in the gear's forward sense, rad.
+
+    """
+    shape, (tp, tg, th) = arrays(
+        theta_pinion=theta_pinion, theta_gear=theta_gear, theta_housing=theta_housing
+    )
+    return shaped(shape, _core.gear_transmission_error(gear._spec(), tp, tg, th))
 
 
 def equivalent_mass(gear: GearPair, inertia_pinion: float, inertia_gear: float) -> float:
@@ -207,3 +272,190 @@ def equivalent_mass(gear: GearPair, inertia_pinion: float, inertia_gear: float) 
     return _core.gear_equivalent_mass(
         gear._spec(), scalar("inertia_pinion", inertia_pinion), scalar("inertia_gear", inertia_gear)
     )
+
+
+@dataclass(frozen=True)
+class Drivetrain:
+    """Parameters of the standalone drive train of one motored axle (SI units).
+
+    Motor rotor - flexible coupling - pinion - gear mesh - gear wheel on the wheelset -
+    creep forces of two equal wheels against the rail; the gearbox housing turns about
+    the axle on a torsional link to the frame; the axle carries its share of the car's
+    mass and running resistance ``r0 + r1 v + r2 v**2``. Exactly one of ``set_speed``
+    (PI control of the train speed, m/s) and ``torque`` (constant command, N m) is set.
+    :meth:`preset` gives the CRH380A-type values; their sources are stated in the Rust
+    presets (``DrivetrainParams::crh380a``, ``TractionMotor::crh380a``,
+    ``Coupling::crh380a``, ``GearPair::traction_300kmh``).
+    """
+
+    gear: GearPair
+    backlash_half_gap: float
+    mesh_damping_ratio: float
+    tooth_friction: float
+    motor_max_torque: float
+    motor_rated_power: float
+    motor_max_speed: float
+    rotor_inertia: float
+    controller_kp: float
+    controller_ki: float
+    controller_t_track: float
+    coupling_stiffness: float
+    coupling_damping: float
+    pinion_inertia: float
+    wheelset_inertia: float
+    housing_inertia: float
+    housing_stiffness: float
+    housing_damping: float
+    wheel_radius: float
+    wheel_load: float
+    rail_friction: float
+    contact_curvature_a: float
+    contact_curvature_b: float
+    axle_mass: float
+    resistance: tuple[float, float, float]
+    set_speed: float | None = None
+    torque: float | None = None
+    rail_contact: bool = True
+
+    @classmethod
+    def preset(cls) -> Drivetrain:
+        """Return one motored axle of a CRH380A-type motor car at 300 km/h."""
+        d = dict(_core.drivetrain_preset_crh380a())
+        d["gear"] = GearPair(**d["gear"])
+        d["resistance"] = tuple(d["resistance"])
+        return cls(**d)
+
+    def _params(self) -> dict[str, object]:
+        d: dict[str, object] = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name == "gear":
+                if not isinstance(v, GearPair):
+                    raise InvalidArgumentError("`gear` must be a GearPair", argument="gear")
+                d["gear"] = v._spec()
+            elif f.name == "resistance":
+                if len(v) != 3:
+                    raise InvalidArgumentError(
+                        "`resistance` must have three coefficients (r0, r1, r2)",
+                        argument="resistance",
+                    )
+                d["resistance"] = [scalar(f"resistance[{i}]", c) for i, c in enumerate(v)]
+            elif f.name == "rail_contact":
+                d["rail_contact"] = bool(v)
+            elif v is not None:
+                d[f.name] = scalar(f.name, v)
+        if ("set_speed" in d) == ("torque" in d):
+            raise InvalidArgumentError(
+                "give exactly one of `set_speed` and `torque`", argument="set_speed"
+            )
+        return d
+
+
+@dataclass(frozen=True)
+class DrivetrainResult:
+    """Time series of a drive-train run (one entry per output sample).
+
+    Attributes
+    ----------
+    time
+        s.
+    speed
+        Train speed, m/s.
+    omega_motor, omega_pinion, omega_wheel
+        Rotor, pinion and wheelset speeds, rad/s.
+    housing_angle
+        Gearbox housing rotation about the axle, rad.
+    motor_torque, coupling_torque
+        N m.
+    mesh_force, friction_force
+        Mesh force along the line of action and tooth friction force, N.
+    mesh_stiffness
+        N/m.
+    dte
+        Dynamic transmission error (Eq. 3, housing included), m.
+    contact_state
+        1 drive flank, 0 separated, -1 back flank.
+    stress_nominal, stress_hertz
+        ISO 6336-2 nominal and Hertzian pitch-point contact stress, Pa.
+    creepage, creep_force
+        Longitudinal creepage and creep force (forward positive, N) of each wheel.
+    energy
+        Mechanical energy of the drive train and the axle's mass, J.
+    contact_a, contact_b
+        Semi-axes of the wheel-rail contact ellipse, m.
+
+    """
+
+    time: FloatArray
+    speed: FloatArray
+    omega_motor: FloatArray
+    omega_pinion: FloatArray
+    omega_wheel: FloatArray
+    housing_angle: FloatArray
+    motor_torque: FloatArray
+    coupling_torque: FloatArray
+    mesh_force: FloatArray
+    friction_force: FloatArray
+    mesh_stiffness: FloatArray
+    dte: FloatArray
+    contact_state: FloatArray
+    stress_nominal: FloatArray
+    stress_hertz: FloatArray
+    creepage: FloatArray
+    creep_force: FloatArray
+    energy: FloatArray
+    contact_a: float
+    contact_b: float
+
+
+#: Default time step of :func:`simulate_drivetrain`, s: about 40 steps per mesh period at
+#: 300 km/h (mesh frequency about 2.5 kHz; ../shared/design/HARD-PARTS.md asks for 10-20).
+DRIVETRAIN_DT = 1e-5
+
+
+def simulate_drivetrain(
+    drivetrain: Drivetrain | None = None,
+    *,
+    speed: float = 300 / 3.6,
+    duration: float = 1.0,
+    dt: float = DRIVETRAIN_DT,
+    output_every: int = 1,
+) -> DrivetrainResult:
+    """Integrate the drive train (RK4 in Rust, GIL released) from its steady state.
+
+    Parameters
+    ----------
+    drivetrain
+        Parameters; the CRH380A-type :meth:`Drivetrain.preset` by default.
+    speed
+        Initial train speed, m/s: every rotation synchronous with it, the motor torque
+        balancing the resistance, coupling and mesh statically deflected.
+    duration, dt
+        Simulated time and fixed step, s.
+    output_every
+        Record every this many steps.
+
+    Raises
+    ------
+    InvalidArgumentError
+        For invalid parameters, naming the parameter.
+    SimulationError
+        If the integration fails (a non-finite state, a non-positive train speed), with
+        the time.
+
+    """
+    d = Drivetrain.preset() if drivetrain is None else drivetrain
+    if isinstance(output_every, bool) or not isinstance(output_every, int | np.integer):
+        raise InvalidArgumentError(
+            f"`output_every` must be an integer, not {output_every!r}", argument="output_every"
+        )
+    if output_every < 1:
+        raise InvalidArgumentError("`output_every` must be >= 1", argument="output_every")
+    out = _core.drivetrain_simulate(
+        d._params(),
+        scalar("speed", speed),
+        scalar("duration", duration),
+        scalar("dt", dt),
+        int(output_every),
+    )
+    return DrivetrainResult(**out)

@@ -3,6 +3,7 @@
 use crate::errors::argument_error;
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 /// A contiguous float64 numpy array as a slice (the Python layer passes contiguous copies).
 pub fn slice<'a>(
@@ -17,4 +18,18 @@ pub fn slice<'a>(
             format!("`{name}` must be a contiguous float64 array"),
         )
     })
+}
+
+/// The entry `key` of a parameter dict, or a KeyError naming it and what the dict is.
+pub fn dict_item<'py, T: FromPyObjectOwned<'py>>(
+    d: &Bound<'py, PyDict>,
+    key: &str,
+    what: &str,
+) -> PyResult<T> {
+    match d.get_item(key)? {
+        Some(v) => v.extract().map_err(Into::into),
+        None => Err(pyo3::exceptions::PyKeyError::new_err(format!(
+            "{what} lacks `{key}`"
+        ))),
+    }
 }

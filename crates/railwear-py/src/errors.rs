@@ -5,6 +5,7 @@ use pyo3::types::PyDict;
 use pyo3::BoundObject;
 use railwear_contact::ContactError;
 use railwear_gear::GearError;
+use railwear_vehicle::VehicleError;
 
 /// Keyword attributes attached to a raised exception.
 type Attrs<'py> = Vec<(&'static str, Bound<'py, PyAny>)>;
@@ -78,4 +79,35 @@ pub fn gear_error(py: Python<'_>, err: GearError) -> PyErr {
         GearError::Geometry { .. } => Vec::new(),
     };
     raise(py, "InvalidArgumentError", message, attrs)
+}
+
+/// Convert a vehicle (time-integration) error: bad arguments are `InvalidArgumentError`,
+/// failures of the run `SimulationError` with the time (and state index) attached.
+pub fn vehicle_error(py: Python<'_>, err: VehicleError) -> PyErr {
+    let message = err.to_string();
+    match err {
+        VehicleError::InvalidArgument { name, value, .. } => raise(
+            py,
+            "InvalidArgumentError",
+            message,
+            vec![("argument", attr(py, name)), ("value", attr(py, value))],
+        ),
+        VehicleError::DimensionMismatch { name, .. } => raise(
+            py,
+            "InvalidArgumentError",
+            message,
+            vec![("argument", attr(py, name))],
+        ),
+        VehicleError::Unstable { t, index } => raise(
+            py,
+            "SimulationError",
+            message,
+            vec![("time", attr(py, t)), ("index", attr(py, index))],
+        ),
+        VehicleError::StepSizeTooSmall { t, .. }
+        | VehicleError::MaxStepsExceeded { t, .. }
+        | VehicleError::Model { t, .. } => {
+            raise(py, "SimulationError", message, vec![("time", attr(py, t))])
+        }
+    }
 }

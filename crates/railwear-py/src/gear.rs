@@ -1,25 +1,20 @@
 //! Bindings of `railwear-gear`: the gear pair is passed as its spec (a dict) on every call.
 
-use crate::convert::slice;
+use crate::convert::{dict_item, slice};
 use crate::errors::gear_error;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use railwear_gear::{mesh_forces, GearPair, GearSpec, HelixFactorEdition, MeshParams};
+use railwear_gear::{mesh_forces, GearPair, GearSpec, HelixFactorEdition, MeshForce, MeshParams};
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
 
-fn get<'py, T: FromPyObjectOwned<'py>>(spec: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
-    match spec.get_item(key)? {
-        Some(v) => v.extract().map_err(Into::into),
-        None => Err(pyo3::exceptions::PyKeyError::new_err(format!(
-            "gear spec lacks `{key}`"
-        ))),
-    }
+fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
+    dict_item(d, key, "gear spec")
 }
 
 /// The validated pair from a spec dict (keys as `GearSpec`'s fields).
-fn pair(py: Python<'_>, spec: &Bound<'_, PyDict>) -> PyResult<GearPair> {
+pub(crate) fn pair(py: Python<'_>, spec: &Bound<'_, PyDict>) -> PyResult<GearPair> {
     let s = GearSpec {
         z1: get(spec, "z1")?,
         z2: get(spec, "z2")?,
@@ -36,11 +31,8 @@ fn pair(py: Python<'_>, spec: &Bound<'_, PyDict>) -> PyResult<GearPair> {
     GearPair::new(s).map_err(|e| gear_error(py, e))
 }
 
-/// The spec of the built-in 300 km/h traction gear preset.
-#[pyfunction]
-fn gear_preset_traction_300kmh(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let g = GearPair::traction_300kmh().map_err(|e| gear_error(py, e))?;
-    let s = g.spec();
+/// A gear spec as the dict the Python layer passes back.
+pub(crate) fn spec_dict<'py>(py: Python<'py>, s: &GearSpec) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("z1", s.z1)?;
     d.set_item("z2", s.z2)?;
@@ -54,6 +46,13 @@ fn gear_preset_traction_300kmh(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("youngs_modulus", s.youngs_modulus)?;
     d.set_item("poisson", s.poisson)?;
     Ok(d)
+}
+
+/// The spec of the built-in 300 km/h traction gear preset.
+#[pyfunction]
+fn gear_preset_traction_300kmh(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let g = GearPair::traction_300kmh().map_err(|e| gear_error(py, e))?;
+    spec_dict(py, g.spec())
 }
 
 /// Derived geometry and ISO 6336 stiffness of a gear pair.
@@ -105,7 +104,22 @@ fn gear_equivalent_mass(
     MeshParams::equivalent_mass(&g, inertia_pinion, inertia_gear).map_err(|e| gear_error(py, e))
 }
 
-/// Mesh force element over arrays: (normal, friction, stiffness).
+/// Names of the columns returned by [`gear_mesh_force`], in order.
+const MESH_COLUMNS: [&str; 11] = [
+    "normal",
+    "friction",
+    "stiffness",
+    "stiffness_slope",
+    "torque_pinion",
+    "torque_gear",
+    "torque_housing",
+    "energy",
+    "stress_nominal",
+    "stress_hertz",
+    "contact_state",
+];
+
+/// Mesh force element over arrays: a dict of the [`MESH_COLUMNS`] arrays.
 #[pyfunction]
 #[pyo3(signature = (spec, delta, delta_dot, phase, backlash_half_gap, damping_ratio, equivalent_mass, mu))]
 #[allow(clippy::too_many_arguments)]
@@ -119,7 +133,7 @@ fn gear_mesh_force<'py>(
     damping_ratio: f64,
     equivalent_mass: f64,
     mu: f64,
-) -> PyResult<(Arr1<'py>, Arr1<'py>, Arr1<'py>)> {
+) -> PyResult<Bound<'py, PyDict>> {
     let g = pair(py, spec)?;
     let params = MeshParams::new(&g, backlash_half_gap, damping_ratio, equivalent_mass, mu)
         .map_err(|e| gear_error(py, e))?;
@@ -128,25 +142,51 @@ fn gear_mesh_force<'py>(
         slice(py, "delta_dot", &delta_dot)?,
         slice(py, "phase", &phase)?,
     );
-    let n = d.len();
-    let (mut normal, mut friction, mut stiffness) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    py.detach(|| {
-        mesh_forces(
-            &params,
-            d,
-            dd,
-            ph,
-            &mut normal,
-            &mut friction,
-            &mut stiffness,
-        )
-    })
-    .map_err(|e| gear_error(py, e))?;
-    Ok((
-        PyArray1::from_vec(py, normal),
-        PyArray1::from_vec(py, friction),
-        PyArray1::from_vec(py, stiffness),
-    ))
+    let forces = py
+        .detach(|| mesh_forces(&params, d, dd, ph))
+        .map_err(|e| gear_error(py, e))?;
+    let column = |f: fn(&MeshForce) -> f64| forces.iter().map(f).collect::<Vec<f64>>();
+    let columns: [Vec<f64>; 11] = [
+        column(|f| f.normal),
+        column(|f| f.friction),
+        column(|f| f.stiffness),
+        column(|f| f.stiffness_slope),
+        column(|f| f.torque_pinion),
+        column(|f| f.torque_gear),
+        column(|f| f.torque_housing),
+        column(|f| f.energy),
+        column(|f| f.stress_nominal),
+        column(|f| f.stress_hertz),
+        column(|f| f.flank.code()),
+    ];
+    let out = PyDict::new(py);
+    for (name, values) in MESH_COLUMNS.iter().zip(columns) {
+        out.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    Ok(out)
+}
+
+/// Dynamic transmission error (m) from pinion, gear and housing rotations (rad).
+#[pyfunction]
+fn gear_transmission_error<'py>(
+    py: Python<'py>,
+    spec: &Bound<'py, PyDict>,
+    theta_pinion: PyReadonlyArray1<'py, f64>,
+    theta_gear: PyReadonlyArray1<'py, f64>,
+    theta_housing: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Arr1<'py>> {
+    let g = pair(py, spec)?;
+    // Kinematics only: damping, mass and friction do not enter.
+    let params = MeshParams::new(&g, 0.0, 0.0, 1.0, 0.0).map_err(|e| gear_error(py, e))?;
+    let (tp, tg, th) = (
+        slice(py, "theta_pinion", &theta_pinion)?,
+        slice(py, "theta_gear", &theta_gear)?,
+        slice(py, "theta_housing", &theta_housing)?,
+    );
+    let dte = params
+        .transmission_errors(tp, tg, th)
+        .map_err(|e| gear_error(py, e))?;
+    Ok(PyArray1::from_vec(py, dte))
 }
 
 /// ISO 6336-2 nominal contact stress sigma_H0 (Pa) for mesh normal forces (N).
@@ -169,6 +209,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gear_properties, m)?)?;
     m.add_function(wrap_pyfunction!(gear_mesh_stiffness, m)?)?;
     m.add_function(wrap_pyfunction!(gear_mesh_force, m)?)?;
+    m.add_function(wrap_pyfunction!(gear_transmission_error, m)?)?;
     m.add_function(wrap_pyfunction!(gear_equivalent_mass, m)?)?;
     m.add_function(wrap_pyfunction!(gear_contact_stress, m)?)?;
     Ok(())

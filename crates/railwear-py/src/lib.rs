@@ -1,5 +1,5 @@
 //! `railwear._core`: the thin binding layer. It converts numpy arrays to slices and
-//! `railwear-contact` errors to the exceptions of `railwear.errors`; all physics lives in
+//! the crates' errors to the exceptions of `railwear.errors`; all physics lives in
 //! the pure-Rust crates. Long calls release the GIL.
 
 mod contact;
@@ -7,6 +7,7 @@ mod convert;
 mod errors;
 mod gear;
 mod geometry;
+mod vehicle;
 
 use pyo3::prelude::*;
 
@@ -18,5 +19,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     contact::register(m)?;
     geometry::register(m)?;
     gear::register(m)?;
+    vehicle::register(m)?;
     Ok(())
 }

@@ -1,0 +1,182 @@
+//! Bindings of `railwear-vehicle`: the standalone drive train. Parameters cross as one
+//! flat dict (the gear as its spec dict); results come back as a dict of numpy arrays.
+
+use crate::convert::dict_item;
+use crate::errors::{gear_error, vehicle_error};
+use crate::gear::{pair, spec_dict};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use railwear_gear::{Coupling, SpeedController, TractionMotor};
+use railwear_vehicle::drivetrain::{
+    simulate_drivetrain, Drivetrain, DrivetrainHistory, DrivetrainParams, MotorDrive,
+};
+
+fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
+    dict_item(d, key, "drive-train parameters")
+}
+
+/// The preset's parameters as the flat dict `drivetrain_simulate` takes.
+#[pyfunction]
+fn drivetrain_preset_crh380a(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let p = DrivetrainParams::crh380a().map_err(|e| gear_error(py, e))?;
+    let d = PyDict::new(py);
+    d.set_item("gear", spec_dict(py, p.gear.spec())?)?;
+    d.set_item("backlash_half_gap", p.backlash_half_gap)?;
+    d.set_item("mesh_damping_ratio", p.mesh_damping_ratio)?;
+    d.set_item("tooth_friction", p.tooth_friction)?;
+    d.set_item("motor_max_torque", p.motor.max_torque())?;
+    d.set_item("motor_rated_power", p.motor.rated_power())?;
+    d.set_item("motor_max_speed", p.motor.max_speed())?;
+    d.set_item("rotor_inertia", p.motor.rotor_inertia())?;
+    let (kp, ki, tt) = p.controller.gains();
+    d.set_item("controller_kp", kp)?;
+    d.set_item("controller_ki", ki)?;
+    d.set_item("controller_t_track", tt)?;
+    d.set_item("coupling_stiffness", p.coupling.stiffness())?;
+    d.set_item("coupling_damping", p.coupling.damping())?;
+    d.set_item("pinion_inertia", p.pinion_inertia)?;
+    d.set_item("wheelset_inertia", p.wheelset_inertia)?;
+    d.set_item("housing_inertia", p.housing_inertia)?;
+    d.set_item("housing_stiffness", p.housing_stiffness)?;
+    d.set_item("housing_damping", p.housing_damping)?;
+    d.set_item("wheel_radius", p.wheel_radius)?;
+    d.set_item("wheel_load", p.wheel_load)?;
+    d.set_item("rail_friction", p.rail_friction)?;
+    d.set_item("contact_curvature_a", p.contact_curvatures.0)?;
+    d.set_item("contact_curvature_b", p.contact_curvatures.1)?;
+    d.set_item("axle_mass", p.axle_mass)?;
+    d.set_item("resistance", p.resistance.to_vec())?;
+    match p.drive {
+        MotorDrive::SetSpeed(v) => d.set_item("set_speed", v)?,
+        MotorDrive::Torque(t) => d.set_item("torque", t)?,
+    }
+    d.set_item("rail_contact", p.rail_contact)?;
+    Ok(d)
+}
+
+/// Builds the Rust parameters from the flat dict.
+fn params(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<DrivetrainParams> {
+    let gear_spec = d.get_item("gear")?.ok_or_else(|| {
+        pyo3::exceptions::PyKeyError::new_err("drive-train parameters lack `gear`")
+    })?;
+    let gear = pair(py, gear_spec.cast::<PyDict>()?)?;
+    let ge = |e| gear_error(py, e);
+    let motor = TractionMotor::new(
+        get(d, "motor_max_torque")?,
+        get(d, "motor_rated_power")?,
+        get(d, "motor_max_speed")?,
+        get(d, "rotor_inertia")?,
+    )
+    .map_err(ge)?;
+    let controller = SpeedController::new(
+        get(d, "controller_kp")?,
+        get(d, "controller_ki")?,
+        get(d, "controller_t_track")?,
+    )
+    .map_err(ge)?;
+    let coupling =
+        Coupling::new(get(d, "coupling_stiffness")?, get(d, "coupling_damping")?).map_err(ge)?;
+    let set_speed: Option<f64> = get(d, "set_speed").ok();
+    let torque: Option<f64> = get(d, "torque").ok();
+    let drive = match (set_speed, torque) {
+        (Some(v), None) => MotorDrive::SetSpeed(v),
+        (None, Some(t)) => MotorDrive::Torque(t),
+        _ => {
+            return Err(crate::errors::argument_error(
+                py,
+                "drive",
+                "give exactly one of `set_speed` and `torque`".to_string(),
+            ))
+        }
+    };
+    let r: Vec<f64> = get(d, "resistance")?;
+    let resistance: [f64; 3] = r.try_into().map_err(|_| {
+        crate::errors::argument_error(
+            py,
+            "resistance",
+            "`resistance` must have three coefficients (r0, r1, r2)".to_string(),
+        )
+    })?;
+    Ok(DrivetrainParams {
+        gear,
+        backlash_half_gap: get(d, "backlash_half_gap")?,
+        mesh_damping_ratio: get(d, "mesh_damping_ratio")?,
+        tooth_friction: get(d, "tooth_friction")?,
+        motor,
+        controller,
+        coupling,
+        pinion_inertia: get(d, "pinion_inertia")?,
+        wheelset_inertia: get(d, "wheelset_inertia")?,
+        housing_inertia: get(d, "housing_inertia")?,
+        housing_stiffness: get(d, "housing_stiffness")?,
+        housing_damping: get(d, "housing_damping")?,
+        wheel_radius: get(d, "wheel_radius")?,
+        wheel_load: get(d, "wheel_load")?,
+        rail_friction: get(d, "rail_friction")?,
+        contact_curvatures: (
+            get(d, "contact_curvature_a")?,
+            get(d, "contact_curvature_b")?,
+        ),
+        axle_mass: get(d, "axle_mass")?,
+        resistance,
+        drive,
+        rail_contact: get(d, "rail_contact")?,
+    })
+}
+
+/// Runs the drive train from its steady state at `speed` (m/s) for `duration` (s) with
+/// RK4 steps of `dt`, recording every `output_every` steps. The GIL is released.
+#[pyfunction]
+fn drivetrain_simulate<'py>(
+    py: Python<'py>,
+    params_dict: &Bound<'py, PyDict>,
+    speed: f64,
+    duration: f64,
+    dt: f64,
+    output_every: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let p = params(py, params_dict)?;
+    let hist = py
+        .detach(|| -> Result<(DrivetrainHistory, (f64, f64)), _> {
+            let mut sys = Drivetrain::new(p)?;
+            let mut x = sys.steady_state(speed)?;
+            let h = simulate_drivetrain(&mut sys, &mut x, duration, dt, output_every)?;
+            Ok((h, sys.contact_ellipse()))
+        })
+        .map_err(|e| vehicle_error(py, e))?;
+    let (h, (a, b)) = hist;
+    let out = PyDict::new(py);
+    let columns: [(&str, Vec<f64>); 18] = [
+        ("time", h.time),
+        ("speed", h.speed),
+        ("omega_motor", h.omega_motor),
+        ("omega_pinion", h.omega_pinion),
+        ("omega_wheel", h.omega_wheel),
+        ("housing_angle", h.housing_angle),
+        ("motor_torque", h.motor_torque),
+        ("coupling_torque", h.coupling_torque),
+        ("mesh_force", h.mesh_force),
+        ("friction_force", h.friction_force),
+        ("mesh_stiffness", h.mesh_stiffness),
+        ("dte", h.dte),
+        ("contact_state", h.contact_state),
+        ("stress_nominal", h.stress_nominal),
+        ("stress_hertz", h.stress_hertz),
+        ("creepage", h.creepage),
+        ("creep_force", h.creep_force),
+        ("energy", h.energy),
+    ];
+    for (name, values) in columns {
+        out.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    out.set_item("contact_a", a)?;
+    out.set_item("contact_b", b)?;
+    Ok(out)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(drivetrain_preset_crh380a, m)?)?;
+    m.add_function(wrap_pyfunction!(drivetrain_simulate, m)?)?;
+    Ok(())
+}
