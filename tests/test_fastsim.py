@@ -114,16 +114,21 @@ def test_linear_limit_and_refinement(a, b, xi, eta, phi):
     n, scale = 1e5, 1e-8
     xi, eta, phi = xi * scale, eta * scale, phi * scale / math.sqrt(a * b)
     fx_l, fy_l = linear(a, b, xi, eta, phi)
-    size = math.hypot(fx_l, fy_l)
+    # Scale of the error: the sizes of the separate terms, since the eta and phi terms
+    # of Fy may cancel (then |F| says nothing about the discretisation error).
+    fy_eta = linear(a, b, 0.0, eta, 0.0)[1]
+    fy_phi = linear(a, b, 0.0, 0.0, phi)[1]
+    size = math.hypot(fx_l, abs(fy_eta) + abs(fy_phi))
     errs = []
     for g in (10, 40):
         r = contact.fastsim(a, b, n, (xi, eta, phi), nx=g, ny=g)
         assert not r.slip.any()
         errs.append(math.hypot(r.fx - fx_l, r.fy - fy_l) / size)
     assert errs[0] < 0.02  # within the discretisation error
-    # ... which shrinks as the grid is refined (midpoint rule, about second order; less
-    # where the eta and phi contributions partly cancel).
-    assert errs[1] < errs[0] / 2 + 1e-12
+    # ... which shrinks as the grid is refined (midpoint rule, about second order) down
+    # to a floor of about 1e-4 of the terms (measured 4e-5 at b/a = 0.17 with eta and
+    # phi cancelling: the refined FASTSIM limit against the tabulated C22, C23).
+    assert errs[1] < errs[0] / 2 + 1e-4
 
 
 def test_grid_convergence():

@@ -1,0 +1,1162 @@
+"""Track: design geometry of the track cases and random track irregularities.
+
+Frames and signs (the same as :mod:`railwear.geometry`): arc length ``s`` along the track
+centreline in the running direction; lateral ``y`` **positive to the left**; vertical
+``z`` **positive up**; angles about the forward axis (roll, cant) positive when the
+**left** side rises; heading positive turning to the left.
+
+Design geometry
+    A :class:`TrackCase` is a lead-in tangent, a clothoid transition, a circular curve of
+    one radius and optionally an exit transition and tangent. :meth:`TrackCase.sample`
+    gives, exactly and vectorised, the curvature ``kappa(s)`` (positive for a left curve),
+    the cant angle ``phi(s)`` (a left curve is banked to the left: its outer, right rail is
+    raised and ``phi < 0``), their derivatives and the heading ``psi(s)``.
+    :func:`paper_cases` builds the six cases of the paper's Table 1.
+
+Irregularities
+    :class:`IrregularitySpectrum` (German high-speed spectra, the Chinese ballastless
+    spectrum) gives one-sided PSDs in angular wavenumber; :func:`generate_irregularities`
+    draws reproducible stationary series from one by the random-phase (inverse FFT)
+    method; :class:`Irregularities` holds them and the rail-by-rail irregularities.
+
+    PSD convention (every spectrum here): **one-sided** in angular wavenumber
+    ``Omega = 2 pi / wavelength`` (rad/m), ``S`` in m^2/(rad/m), so that the variance of
+    a component over a band is ``integral S(Omega) dOmega`` over positive ``Omega`` only.
+    The German formulas are read as one-sided (assumption, the usual reading; it gives the
+    stated "about 2 mm" rms vertical for low interference over 1 to 80 m: 2.07 mm, where
+    a two-sided reading would give 2.93 mm).
+
+    Components: ``vertical`` and ``alignment`` are the vertical and lateral position of the
+    track centre (mean of the two rails); ``cross_level`` is the rail **height
+    difference** ``z_left - z_right``, m (not an angle; the angle is
+    ``cross_level / RAIL_SPACING``, :attr:`Irregularities.cross_level_angle`); ``gauge``
+    is the gauge deviation ``y_left - y_right``, m, **positive when wider**. Hence::
+
+        z_left  = vertical + cross_level / 2     y_left  = alignment + gauge / 2
+        z_right = vertical - cross_level / 2     y_right = alignment - gauge / 2
+
+    ``y_left``/``y_right`` are the lateral irregularities of the rails in the track frame
+    (y positive to the left), so a positive gauge deviation moves the left rail left and
+    the right rail right.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import Literal, NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+from scipy.integrate import quad
+
+from railwear._args import arrays, finite_array, scalar, shaped
+from railwear.errors import InvalidArgumentError
+
+__all__ = [
+    "COMPONENTS",
+    "DEFAULT_DX",
+    "DEFAULT_WAVELENGTH_RANGE",
+    "GRAVITY",
+    "PAPER_SPEED",
+    "PAPER_TABLE_1",
+    "PAPER_TANGENT_SHARE",
+    "PAPER_UNIT_LENGTH",
+    "RAIL_SPACING",
+    "Irregularities",
+    "IrregularitySpectrum",
+    "Section",
+    "TrackCase",
+    "TrackSample",
+    "balance_speed",
+    "china_ballastless",
+    "generate_irregularities",
+    "german_high_speed",
+    "paper_cases",
+    "unbalanced_lateral_acceleration",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+# ---------------------------------------------------------------------------------------
+# Constants
+# ---------------------------------------------------------------------------------------
+
+#: Distance between the rail centres (nominal rolling circles) over which cant is
+#: measured, m: the usual 1500 mm for standard gauge (the base of the design formula
+#: h = 11.8 v^2 / R, h in mm, v in km/h, of European and Chinese cant design).
+RAIL_SPACING = 1.5
+#: Gravitational acceleration, m/s^2: the railway design value (the 11.8 of the cant
+#: formula rests on it; standard gravity is 9.80665).
+GRAVITY = 9.81
+#: Length of the track unit the paper's shares refer to, m (paper, as restated in
+#: shared/paper/METHOD.md: "sized by these shares of a 5 km unit").
+PAPER_UNIT_LENGTH = 5000.0
+#: Running speed of the paper's simulations, m/s (METHOD.md: 300 km/h).
+PAPER_SPEED = 300.0 / 3.6
+#: Paper Table 1 (a main high-speed line in China, METHOD.md): rows of
+#: (radius m, share of the line, superelevation m, transition length m).
+PAPER_TABLE_1: tuple[tuple[float, float, float, float], ...] = (
+    (3000.0, 0.020, 0.150, 380.0),
+    (7000.0, 0.067, 0.150, 540.0),
+    (8000.0, 0.053, 0.135, 500.0),
+    (9000.0, 0.075, 0.125, 490.0),
+    (10000.0, 0.043, 0.115, 430.0),
+    (12000.0, 0.023, 0.100, 370.0),
+)
+#: Share of tangent track in paper Table 1.
+PAPER_TANGENT_SHARE = 0.719
+
+#: Irregularity components, in the order their random phases are drawn.
+COMPONENTS: tuple[str, ...] = ("vertical", "alignment", "cross_level", "gauge")
+#: Default grid step of generated irregularities, m. Assumption: 4 points per 1 m, the
+#: shortest wavelength of the default band (sampling needs 2; linear interpolation
+#: between the points attenuates a 1 m wave by up to about 30 %, use dx <= 0.125 where
+#: that matters).
+DEFAULT_DX = 0.25
+#: Default wavelength band, m: the range the German high-speed spectra are given for
+#: (shared/reference/README.md, "Track irregularity").
+DEFAULT_WAVELENGTH_RANGE = (1.0, 80.0)
+
+# German high-speed spectra (shared/reference/README.md, "Track irregularity", grade B):
+# A_v, A_a, A_g in m^2 rad/m per interference level; cut-off wavenumbers in rad/m.
+_GERMAN_A: dict[str, tuple[float, float, float]] = {
+    "low": (4.032e-7, 2.119e-7, 5.32e-8),
+    "high": (1.080e-6, 6.125e-7, 1.032e-7),
+}
+_GERMAN_WC = 0.8246
+_GERMAN_WR = 0.0206
+_GERMAN_WS = 0.4380
+#: Half the distance between the rolling circles in the German cross-level formula, m
+#: (same source).
+_GERMAN_B = 0.75
+
+# China high-speed ballastless spectrum, attributed to TB/T 3352-2014
+# (shared/reference/README.md, grade B): per component the breakpoints f (1/m), and per
+# segment A and n of S(f) = A / f^n, f in 1/m, S in mm^2/(1/m); valid 0.005 to 0.5 1/m.
+_CHINA: dict[str, tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]] = {
+    "vertical": (
+        (0.0187, 0.0474, 0.1533),
+        (1.0544e-5, 3.5588e-3, 1.9784e-2, 3.9488e-4),
+        (3.3891, 1.9271, 1.3643, 3.4516),
+    ),
+    "alignment": (
+        (0.0450, 0.1234),
+        (3.9513e-3, 1.1047e-2, 7.5633e-4),
+        (1.8670, 1.5354, 2.8171),
+    ),
+    "cross_level": (
+        (0.0258, 0.1163),
+        (3.6148e-3, 4.3685e-2, 4.5867e-3),
+        (1.7278, 1.0461, 2.0939),
+    ),
+    "gauge": (
+        (0.1090, 0.2938),
+        (5.4978e-2, 5.0701e-3, 1.8778e-4),
+        (0.8282, 1.9037, 4.5948),
+    ),
+}
+_CHINA_VALID_F = (0.005, 0.5)
+
+#: Largest number of grid points :func:`generate_irregularities` will allocate
+#: (assumption: 2e7 points, 160 MB per array, far beyond any track case).
+_MAX_POINTS = 20_000_000
+
+
+# ---------------------------------------------------------------------------------------
+# Argument checks
+# ---------------------------------------------------------------------------------------
+
+
+def _number(
+    name: str,
+    value: object,
+    *,
+    minimum: float | None = None,
+    strict: bool = False,
+    maximum: float | None = None,
+    allow_inf: bool = False,
+) -> float:
+    """Return ``value`` as a float checked against a range, or raise naming ``name``."""
+    x = scalar(name, value)
+    if math.isnan(x) or (math.isinf(x) and not allow_inf):
+        raise InvalidArgumentError(f"`{name}` must be finite, not {x}", argument=name, value=x)
+    if minimum is not None and (x < minimum or (strict and x == minimum)):
+        rel = ">" if strict else ">="
+        raise InvalidArgumentError(
+            f"`{name}` = {x} must be {rel} {minimum}", argument=name, value=x
+        )
+    if maximum is not None and x > maximum:
+        raise InvalidArgumentError(f"`{name}` = {x} must be <= {maximum}", argument=name, value=x)
+    return x
+
+
+def _check_entries(name: str, arr: FloatArray, ok: npt.NDArray[np.bool_], rule: str) -> None:
+    """Raise InvalidArgumentError at the first entry of ``arr`` where ``ok`` is False."""
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        i = int(bad[0])
+        v = float(arr[i])
+        raise InvalidArgumentError(
+            f"`{name}` must be {rule}, got {v} at index {i}", argument=name, index=i, value=v
+        )
+
+
+def _wavelength_band(wavelength_range: object) -> tuple[float, float]:
+    """Validate a (shortest, longest) wavelength pair, m."""
+    name = "wavelength_range"
+    try:
+        lo_raw, hi_raw = wavelength_range  # type: ignore[misc]
+    except (TypeError, ValueError) as exc:
+        raise InvalidArgumentError(
+            f"`{name}` must be a pair (shortest, longest) in m, not {wavelength_range!r}",
+            argument=name,
+        ) from exc
+    lo = scalar(name, lo_raw)
+    hi = scalar(name, hi_raw)
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
+        raise InvalidArgumentError(
+            f"`{name}` = ({lo}, {hi}) must be finite wavelengths with 0 < shortest < longest",
+            argument=name,
+        )
+    return lo, hi
+
+
+# ---------------------------------------------------------------------------------------
+# Design geometry
+# ---------------------------------------------------------------------------------------
+
+
+class Section(NamedTuple):
+    """One section of a :class:`TrackCase`, from ``start`` to ``end`` (m of arc length).
+
+    ``kind`` is one of ``"tangent"``, ``"transition"``, ``"curve"``,
+    ``"exit transition"``, ``"exit tangent"``.
+    """
+
+    kind: str
+    start: float
+    end: float
+
+
+@dataclass(frozen=True, eq=False)
+class TrackSample:
+    """Design geometry of a track case at given arc lengths (arrays of the shape of ``s``).
+
+    Attributes
+    ----------
+    s
+        Arc length along the centreline, m.
+    kappa
+        Curvature of the centreline, 1/m, positive for a left curve.
+    dkappa_ds
+        Its derivative, 1/m^2 (constant on each transition, zero elsewhere; the value
+        right of a section boundary at the boundary).
+    phi
+        Cant angle, rad: roll of the track plane about the forward axis, positive when the
+        left rail is higher (the roll convention of :mod:`railwear.geometry`), so negative
+        on a left curve. ``RAIL_SPACING * sin(|phi|)`` is the superelevation.
+    dphi_ds
+        Its derivative, rad/m.
+    psi
+        Heading, rad, the integral of ``kappa`` from ``s = 0`` (positive turning left).
+    superelevation
+        Height of the outer rail above the inner, m (``>= 0``).
+
+    """
+
+    s: FloatArray
+    kappa: FloatArray
+    dkappa_ds: FloatArray
+    phi: FloatArray
+    dphi_ds: FloatArray
+    psi: FloatArray
+    superelevation: FloatArray
+
+
+@dataclass(frozen=True)
+class TrackCase:
+    """A track case: tangent, transition, circular curve (and optionally exit sections).
+
+    Curvature and cant both ramp linearly over a transition (a clothoid with a linear cant
+    ramp in the cant angle; the rail height difference ``1.5 sin(phi)`` then departs from
+    a straight ramp by less than 0.2 % at 150 mm). Before ``s = 0`` the track keeps the
+    curvature and cant it has at ``s = 0`` (straight, for a lead-in tangent), beyond the
+    end those it has at the end (the circular curve when there is no exit transition).
+
+    Attributes
+    ----------
+    name
+        Label, e.g. ``"R7000"``.
+    radius
+        Radius of the circular curve, m, ``math.inf`` for a tangent case.
+    superelevation
+        Superelevation (cant) of the circular curve, m, over :data:`RAIL_SPACING`.
+    transition_length
+        Length of the entry transition, m.
+    curve_length
+        Length of the circular curve, m.
+    tangent_length
+        Length of the lead-in tangent, m.
+    exit_transition_length, exit_tangent_length
+        Lengths of the optional exit transition and tangent, m (0 for none).
+    direction
+        +1 for a left curve, -1 for a right curve.
+    share
+        Share of the line of curves of this radius, fraction (paper Table 1; 0 where not
+        applicable).
+    weight
+        Share of the line this case stands for in the wear accumulation, fraction: the
+        line's wear per distance is the sum over cases of ``weight`` times the case's wear
+        per distance run (for :func:`paper_cases`, case length / unit length).
+
+    """
+
+    name: str
+    radius: float
+    superelevation: float
+    transition_length: float
+    curve_length: float
+    tangent_length: float = 0.0
+    exit_transition_length: float = 0.0
+    exit_tangent_length: float = 0.0
+    direction: int = 1
+    share: float = 0.0
+    weight: float = 1.0
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        set_(
+            self, "radius", _number("radius", self.radius, minimum=0.0, strict=True, allow_inf=True)
+        )
+        set_(self, "superelevation", _number("superelevation", self.superelevation, minimum=0.0))
+        if self.superelevation >= RAIL_SPACING:
+            raise InvalidArgumentError(
+                f"`superelevation` = {self.superelevation} m must be below the rail spacing "
+                f"{RAIL_SPACING} m",
+                argument="superelevation",
+                value=self.superelevation,
+            )
+        for name in (
+            "transition_length",
+            "curve_length",
+            "tangent_length",
+            "exit_transition_length",
+            "exit_tangent_length",
+        ):
+            set_(self, name, _number(name, getattr(self, name), minimum=0.0))
+        if self.length <= 0.0:
+            raise InvalidArgumentError(
+                "a track case needs a positive total length (all of `tangent_length`, "
+                "`transition_length`, `curve_length`, ... are zero)",
+                argument="curve_length",
+            )
+        d = self.direction
+        if isinstance(d, bool) or d not in (1, -1):
+            raise InvalidArgumentError(
+                f"`direction` must be +1 (left curve) or -1 (right curve), not {d!r}",
+                argument="direction",
+            )
+        set_(self, "direction", int(d))
+        set_(self, "share", _number("share", self.share, minimum=0.0, maximum=1.0))
+        set_(self, "weight", _number("weight", self.weight, minimum=0.0))
+
+    # -- constructors -----------------------------------------------------------------
+
+    @classmethod
+    def tangent(cls, length: float, *, name: str = "tangent", weight: float = 1.0) -> TrackCase:
+        """Return a straight track case of ``length`` m.
+
+        Parameters
+        ----------
+        length
+            Length, m.
+        name
+            Label.
+        weight
+            Weight in the wear accumulation.
+
+        Returns
+        -------
+        TrackCase
+
+        """
+        length = _number("length", length, minimum=0.0, strict=True)
+        return cls(name, math.inf, 0.0, 0.0, 0.0, tangent_length=length, weight=weight)
+
+    def mirrored(self) -> TrackCase:
+        """Return the same case curving the other way (``direction`` negated).
+
+        Returns
+        -------
+        TrackCase
+
+        """
+        return replace(self, direction=-self.direction)
+
+    def shortened(self, length: float) -> TrackCase:
+        """Return a shorter copy of this case for quick runs.
+
+        The transitions keep their lengths (so curvature and cant gradients, which drive
+        the transient curving, are unchanged); the remaining ``length - transitions`` is
+        shared among the lead-in tangent, the circular curve and the exit tangent in
+        proportion to their present lengths. Radius, cant, direction, share and weight are
+        kept (weight is the share of the line the case stands for, not of the run).
+
+        Parameters
+        ----------
+        length
+            Total length of the shortened case, m: at least the transitions' length and
+            at most the present length.
+
+        Returns
+        -------
+        TrackCase
+
+        """
+        length = _number("length", length, minimum=0.0, strict=True)
+        fixed = self.transition_length + self.exit_transition_length
+        free = self.tangent_length + self.curve_length + self.exit_tangent_length
+        if length > self.length * (1.0 + 1e-12):
+            raise InvalidArgumentError(
+                f"`length` = {length} m exceeds the case's length {self.length} m",
+                argument="length",
+                value=length,
+            )
+        if length < fixed or (free == 0.0 and length > fixed):
+            raise InvalidArgumentError(
+                f"`length` = {length} m cannot hold the transitions ({fixed} m)",
+                argument="length",
+                value=length,
+            )
+        f = (length - fixed) / free if free > 0.0 else 0.0
+        return replace(
+            self,
+            name=f"{self.name} ({length:g} m)",
+            tangent_length=self.tangent_length * f,
+            curve_length=self.curve_length * f,
+            exit_tangent_length=self.exit_tangent_length * f,
+        )
+
+    # -- geometry ---------------------------------------------------------------------
+
+    @property
+    def length(self) -> float:
+        """Total length of the case, m."""
+        return (
+            self.tangent_length
+            + self.transition_length
+            + self.curve_length
+            + self.exit_transition_length
+            + self.exit_tangent_length
+        )
+
+    @property
+    def curvature(self) -> float:
+        """Signed curvature of the circular curve, 1/m (``direction / radius``)."""
+        return self.direction / self.radius
+
+    @property
+    def cant_angle(self) -> float:
+        """Signed cant angle on the circular curve, rad (negative for a left curve).
+
+        ``-direction * asin(superelevation / RAIL_SPACING)``: positive when the left rail
+        is higher, as in :class:`TrackSample`.
+        """
+        return -self.direction * math.asin(self.superelevation / RAIL_SPACING)
+
+    def sections(self) -> tuple[Section, ...]:
+        """Return the sections of non-zero length in order along the track.
+
+        Returns
+        -------
+        tuple of Section
+
+        """
+        out = []
+        start = 0.0
+        for kind, ell in (
+            ("tangent", self.tangent_length),
+            ("transition", self.transition_length),
+            ("curve", self.curve_length),
+            ("exit transition", self.exit_transition_length),
+            ("exit tangent", self.exit_tangent_length),
+        ):
+            if ell > 0.0:
+                out.append(Section(kind, start, start + ell))
+                start += ell
+        return tuple(out)
+
+    @cached_property
+    def _segments(self) -> tuple[FloatArray, ...]:
+        """Per section: start, length, kappa and phi at both ends, heading at the start."""
+        k, p = self.curvature, self.cant_angle
+        ends = {
+            "tangent": (0.0, 0.0, 0.0, 0.0),
+            "transition": (0.0, k, 0.0, p),
+            "curve": (k, k, p, p),
+            "exit transition": (k, 0.0, p, 0.0),
+            "exit tangent": (0.0, 0.0, 0.0, 0.0),
+        }
+        secs = self.sections()
+        start = np.array([sec.start for sec in secs])
+        ell = np.array([sec.end - sec.start for sec in secs])
+        k0, k1, p0, p1 = (np.array(v) for v in zip(*(ends[sec.kind] for sec in secs), strict=True))
+        # Exact heading at each section start: trapezoid of a linear kappa.
+        psi0 = np.concatenate(([0.0], np.cumsum(0.5 * (k0 + k1) * ell)[:-1]))
+        return start, ell, k0, k1, p0, p1, psi0
+
+    def sample(self, s: npt.ArrayLike) -> TrackSample:
+        """Return the design geometry at arc lengths ``s`` (exact, vectorised).
+
+        On each section kappa and phi are linear in ``s`` and the heading is their exact
+        integral ``psi0 + k0 t + (k1 - k0) t^2 / (2 L)``.
+
+        Parameters
+        ----------
+        s
+            Arc lengths, m, any shape; values outside ``[0, length]`` continue the end
+            sections (see the class notes).
+
+        Returns
+        -------
+        TrackSample
+
+        """
+        sq = finite_array("s", s)
+        start, ell, k0, k1, p0, p1, psi0 = self._segments
+        sc = np.clip(sq, 0.0, self.length)
+        i = np.clip(np.searchsorted(start, sc, side="right") - 1, 0, start.size - 1)
+        t = sc - start[i]
+        dk = (k1[i] - k0[i]) / ell[i]
+        dp = (p1[i] - p0[i]) / ell[i]
+        kappa = k0[i] + dk * t
+        phi = p0[i] + dp * t
+        psi = psi0[i] + k0[i] * t + 0.5 * dk * t * t
+        outside = sq != sc
+        psi = psi + kappa * (sq - sc)  # constant curvature beyond the ends
+        dk = np.where(outside, 0.0, dk)
+        dp = np.where(outside, 0.0, dp)
+        sup = RAIL_SPACING * np.sin(np.abs(phi))
+
+        def c(a: FloatArray) -> FloatArray:
+            return np.ascontiguousarray(a, dtype=np.float64)
+
+        return TrackSample(c(sq), c(kappa), c(dk), c(phi), c(dp), c(psi), c(sup))
+
+
+def paper_cases(unit_length: float = PAPER_UNIT_LENGTH) -> tuple[TrackCase, ...]:
+    """Return the six track cases of the paper's Table 1, sized to one ``unit_length``.
+
+    The paper sizes its six cases (each tangent + transition + curve of one radius) by the
+    Table 1 shares of a 5 km unit. Reading (assumption, the only one that fits a 5 km
+    unit): the radius shares are the shares of the **circular curves**, and the 71.9 %
+    tangent share holds everything else, i.e. the pure tangent **and the transitions**
+    (were transitions counted in the curve shares, R = 3000 m's 2.0 % of 5 km would be
+    100 m, shorter than its 380 m transition). So, with ``U = unit_length``:
+
+    - circular curve of case i: ``share_i * U`` (R 3000: 100 m, ..., R 9000: 375 m);
+    - transition: Table 1's length;
+    - lead-in tangent: the tangent share less all six transitions, **split equally**
+      (assumption; it gives every case the same run-in before its transition):
+      ``(0.719 U - sum of transitions) / 6``, 147.5 m for U = 5 km;
+    - no exit sections. The six cases together are exactly ``U`` long.
+
+    ``weight`` is each case's length over ``U`` (these sum to 1): the share of the line the
+    case stands for when its wear is accumulated; ``share`` is Table 1's radius share.
+    Directions alternate, left (+1) first: three left and three right curves, so the two
+    hands come equally often when the cases are visited in turn (for an equal share of
+    the *line* per hand, run each case's :meth:`TrackCase.mirrored` on alternate visits).
+
+    Parameters
+    ----------
+    unit_length
+        Length of the unit, m (paper: 5000 m). Must leave a non-negative tangent:
+        ``0.719 unit_length >= 2710 m``.
+
+    Returns
+    -------
+    tuple of TrackCase
+        R 3000, 7000, 8000, 9000, 10000, 12000 m, in Table 1's order.
+
+    """
+    u = _number("unit_length", unit_length, minimum=0.0, strict=True)
+    transitions = sum(row[3] for row in PAPER_TABLE_1)
+    tangent_total = PAPER_TANGENT_SHARE * u - transitions
+    if tangent_total < 0.0:
+        need = transitions / PAPER_TANGENT_SHARE
+        raise InvalidArgumentError(
+            f"`unit_length` = {u} m is too short for Table 1's transitions (needs >= {need:.1f} m)",
+            argument="unit_length",
+            value=u,
+        )
+    tangent = tangent_total / len(PAPER_TABLE_1)
+    cases = []
+    for i, (radius, share, cant, transition) in enumerate(PAPER_TABLE_1):
+        curve = share * u
+        cases.append(
+            TrackCase(
+                name=f"R{radius:.0f}",
+                radius=radius,
+                superelevation=cant,
+                transition_length=transition,
+                curve_length=curve,
+                tangent_length=tangent,
+                direction=1 if i % 2 == 0 else -1,
+                share=share,
+                weight=(tangent + transition + curve) / u,
+            )
+        )
+    return tuple(cases)
+
+
+def balance_speed(radius: npt.ArrayLike, cant: npt.ArrayLike) -> FloatArray | float:
+    """Speed at which cant balances the centripetal acceleration, m/s.
+
+    From the design relation ``v^2 / (R g) = h / s`` (small-angle form,
+    ``s = RAIL_SPACING`` = 1.5 m, ``g = GRAVITY``): ``v = sqrt(g R h / s)``.
+
+    Parameters
+    ----------
+    radius
+        Curve radius, m, finite and positive.
+    cant
+        Superelevation h, m, in ``[0, 1.5)``.
+
+    Returns
+    -------
+    float or ndarray
+        Broadcast shape of the inputs (a float for scalars).
+
+    """
+    shape, (r, h) = arrays(radius=radius, cant=cant)
+    _check_entries("radius", r, np.isfinite(r) & (r > 0.0), "finite and > 0")
+    _check_entries(
+        "cant", h, np.isfinite(h) & (h >= 0.0) & (h < RAIL_SPACING), f"in [0, {RAIL_SPACING})"
+    )
+    return shaped(shape, np.sqrt(GRAVITY * r * h / RAIL_SPACING))
+
+
+def unbalanced_lateral_acceleration(
+    v: npt.ArrayLike, radius: npt.ArrayLike, cant: npt.ArrayLike
+) -> FloatArray | float:
+    """Unbalanced (cant-deficiency) lateral acceleration ``v^2 / R - g h / s``, m/s^2.
+
+    Positive towards the outside of the curve (cant deficiency), negative for cant excess;
+    same small-angle design form and constants as :func:`balance_speed`.
+
+    Parameters
+    ----------
+    v
+        Speed, m/s.
+    radius
+        Curve radius, m, positive (``math.inf`` for tangent track).
+    cant
+        Superelevation h, m, in ``[0, 1.5)``.
+
+    Returns
+    -------
+    float or ndarray
+        Broadcast shape of the inputs (a float for scalars).
+
+    """
+    shape, (vv, r, h) = arrays(v=v, radius=radius, cant=cant)
+    _check_entries("v", vv, np.isfinite(vv), "finite")
+    _check_entries("radius", r, ~np.isnan(r) & (r > 0.0), "> 0 (inf for tangent)")
+    _check_entries(
+        "cant", h, np.isfinite(h) & (h >= 0.0) & (h < RAIL_SPACING), f"in [0, {RAIL_SPACING})"
+    )
+    return shaped(shape, vv * vv / r - GRAVITY * h / RAIL_SPACING)
+
+
+# ---------------------------------------------------------------------------------------
+# Spectra
+# ---------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _GermanComponent:
+    """``a Wc^2 / ((W^2 + Wr^2)(W^2 + Wc^2))`` [``* W^2 / (W^2 + Ws^2)``], m^2/(rad/m)."""
+
+    a: float
+    highpass: bool
+
+    def __call__(self, w: FloatArray) -> FloatArray:
+        w2 = w * w
+        s = self.a * _GERMAN_WC**2 / ((w2 + _GERMAN_WR**2) * (w2 + _GERMAN_WC**2))
+        if self.highpass:
+            s = s * w2 / (w2 + _GERMAN_WS**2)
+        return s
+
+    @property
+    def points(self) -> tuple[float, ...]:
+        return (_GERMAN_WR, _GERMAN_WS, _GERMAN_WC)
+
+
+@dataclass(frozen=True)
+class _PowerLawComponent:
+    """Piecewise ``A / f^n`` in mm^2/(1/m) over f in 1/m, evaluated in SI per rad/m."""
+
+    breakpoints: tuple[float, ...]
+    a: tuple[float, ...]
+    n: tuple[float, ...]
+
+    def __call__(self, w: FloatArray) -> FloatArray:
+        f = w / (2.0 * math.pi)  # 1/m
+        seg = np.searchsorted(np.asarray(self.breakpoints), f, side="right")
+        s_mm = np.asarray(self.a)[seg] * f ** (-np.asarray(self.n)[seg])  # mm^2/(1/m)
+        # S_Omega dOmega = S_f df with Omega = 2 pi f; 1 mm^2 = 1e-6 m^2.
+        return s_mm * 1e-6 / (2.0 * math.pi)
+
+    @property
+    def points(self) -> tuple[float, ...]:
+        return tuple(2.0 * math.pi * f for f in self.breakpoints)
+
+
+@dataclass(frozen=True)
+class IrregularitySpectrum:
+    """Power spectral densities of the four track irregularity components.
+
+    Build with :func:`german_high_speed` or :func:`china_ballastless`. Convention (see the
+    module notes): one-sided in angular wavenumber, ``S`` in m^2/(rad/m), cross-level as
+    the rail height difference.
+
+    Attributes
+    ----------
+    name
+        Label.
+    source
+        Where the coefficients come from.
+    wavelength_range
+        Wavelengths the spectrum is stated for, m (shortest, longest); :meth:`psd`
+        extends the formulas beyond it.
+
+    """
+
+    name: str
+    source: str
+    wavelength_range: tuple[float, float]
+    _components: tuple[tuple[str, _GermanComponent | _PowerLawComponent], ...] = field(repr=False)
+
+    def _component(self, component: str) -> _GermanComponent | _PowerLawComponent:
+        for name, comp in self._components:
+            if name == component:
+                return comp
+        raise InvalidArgumentError(
+            f"`component` must be one of {', '.join(COMPONENTS)}, not {component!r}",
+            argument="component",
+        )
+
+    def psd(self, component: str, wavenumber: npt.ArrayLike) -> FloatArray | float:
+        """One-sided PSD of ``component`` at angular wavenumbers, m^2/(rad/m).
+
+        Parameters
+        ----------
+        component
+            ``"vertical"``, ``"alignment"``, ``"cross_level"`` (rail height difference)
+            or ``"gauge"``.
+        wavenumber
+            Angular wavenumber ``Omega = 2 pi / wavelength``, rad/m, positive; any shape.
+
+        Returns
+        -------
+        float or ndarray
+            The shape of ``wavenumber`` (a float for a scalar).
+
+        """
+        comp = self._component(component)
+        w = finite_array("wavenumber", wavenumber)
+        flat = w.ravel()
+        _check_entries("wavenumber", flat, flat > 0.0, "> 0 rad/m")
+        return shaped(w.shape, np.ascontiguousarray(comp(flat), dtype=np.float64))
+
+    def variance(
+        self,
+        component: str,
+        wavelength_range: tuple[float, float] = DEFAULT_WAVELENGTH_RANGE,
+    ) -> float:
+        """Variance of ``component`` over a wavelength band, m^2 (integral of :meth:`psd`).
+
+        Parameters
+        ----------
+        component
+            As for :meth:`psd`.
+        wavelength_range
+            (shortest, longest) wavelength, m.
+
+        Returns
+        -------
+        float
+
+        """
+        comp = self._component(component)
+        lo, hi = _wavelength_band(wavelength_range)
+        w_lo, w_hi = 2.0 * math.pi / hi, 2.0 * math.pi / lo
+        pts = [p for p in comp.points if w_lo < p < w_hi]
+        val, _err = quad(
+            lambda x: float(comp(np.array([x]))[0]),
+            w_lo,
+            w_hi,
+            points=pts or None,
+            limit=200,
+            epsrel=1e-10,
+        )
+        return float(val)
+
+    def rms(
+        self,
+        component: str,
+        wavelength_range: tuple[float, float] = DEFAULT_WAVELENGTH_RANGE,
+    ) -> float:
+        """Root mean square of ``component`` over a wavelength band, m.
+
+        Parameters
+        ----------
+        component
+            As for :meth:`psd`.
+        wavelength_range
+            (shortest, longest) wavelength, m.
+
+        Returns
+        -------
+        float
+
+        """
+        return math.sqrt(self.variance(component, wavelength_range))
+
+
+def german_high_speed(level: Literal["low", "high"] = "low") -> IrregularitySpectrum:
+    """German high-speed track irregularity spectra (low or high interference).
+
+    With Omega in rad/m (shared/reference/README.md, "Track irregularity"):
+    ``Sv = Av Wc^2 / ((W^2 + Wr^2)(W^2 + Wc^2))``, ``Sa`` the same with ``Aa``,
+    ``Sg = Ag Wc^2 W^2 / ((W^2 + Wr^2)(W^2 + Wc^2)(W^2 + Ws^2))``. The published
+    cross-level ``Sc = (Av / b^2) Wc^2 W^2 / (...)`` is the PSD of the cross-level
+    **angle** (rad^2/(rad/m)), the rail height difference over ``2b`` (b = 0.75 m, half
+    the rolling-circle distance); it is returned here as the height difference,
+    ``(2b)^2 Sc = 4 Av Wc^2 W^2 / (...)`` in m^2/(rad/m). All one-sided (assumption, see
+    the module notes).
+
+    Parameters
+    ----------
+    level
+        ``"low"`` or ``"high"`` interference. Default ``"low"`` (assumption: the level
+        usually taken for high-speed lines).
+
+    Returns
+    -------
+    IrregularitySpectrum
+
+    """
+    if level not in _GERMAN_A:
+        raise InvalidArgumentError(
+            f"`level` must be 'low' or 'high', not {level!r}", argument="level"
+        )
+    av, aa, ag = _GERMAN_A[level]
+    b = _GERMAN_B
+    comps = (
+        ("vertical", _GermanComponent(av, highpass=False)),
+        ("alignment", _GermanComponent(aa, highpass=False)),
+        ("cross_level", _GermanComponent((2.0 * b) ** 2 * (av / b**2), highpass=True)),
+        ("gauge", _GermanComponent(ag, highpass=True)),
+    )
+    return IrregularitySpectrum(
+        name=f"German high-speed, {level} interference",
+        source="shared/reference/README.md, Track irregularity (German spectra, grade B)",
+        wavelength_range=DEFAULT_WAVELENGTH_RANGE,
+        _components=comps,
+    )
+
+
+def china_ballastless() -> IrregularitySpectrum:
+    """Chinese high-speed ballastless track spectrum (TB/T 3352-2014).
+
+    ``S(f) = A / f^n`` piecewise, f in 1/m, S in mm^2/(1/m), stated for f from 0.005 to
+    0.5 1/m (wavelengths 2 to 200 m; shared/reference/README.md, grade B). Converted to
+    this module's convention: ``S_Omega(Omega) = 1e-6 * S(Omega / 2 pi) / (2 pi)``
+    m^2/(rad/m). Read as one-sided in f (assumption). Cross-level is the rail height
+    difference, as tabulated. Beyond the stated range the end segments are extended.
+    Adjacent segments meet to within 0.5 %.
+
+    Returns
+    -------
+    IrregularitySpectrum
+
+    """
+    comps = tuple((name, _PowerLawComponent(bp, a, n)) for name, (bp, a, n) in _CHINA.items())
+    return IrregularitySpectrum(
+        name="China high-speed ballastless (TB/T 3352-2014)",
+        source="shared/reference/README.md, Track irregularity (TB/T 3352-2014, grade B)",
+        wavelength_range=(1.0 / _CHINA_VALID_F[1], 1.0 / _CHINA_VALID_F[0]),
+        _components=comps,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# Irregularity series
+# ---------------------------------------------------------------------------------------
+
+
+def _frozen(name: str, value: npt.ArrayLike) -> FloatArray:
+    """Return a read-only contiguous float64 copy of a finite array."""
+    arr = np.array(finite_array(name, value), dtype=np.float64, order="C", copy=True)
+    arr.flags.writeable = False
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Irregularities:
+    """Track irregularities at arc lengths ``s``: read-only contiguous float64 arrays, m.
+
+    Construct from the four components; the rail-by-rail arrays are derived (see the
+    module notes for the sign conventions).
+
+    Attributes
+    ----------
+    s
+        Arc lengths, m.
+    vertical, alignment
+        Vertical (z up) and lateral (y left) position of the track centre, m.
+    cross_level
+        Rail height difference ``z_left - z_right``, m.
+    gauge
+        Gauge deviation ``y_left - y_right``, m, positive when wider.
+    period
+        If set, the series repeats with this period, m, and :meth:`at` wraps around
+        (generated series are exactly periodic over their grid); otherwise :meth:`at`
+        refuses positions outside ``s``.
+    left_vertical, right_vertical
+        ``vertical +- cross_level / 2``, m.
+    left_lateral, right_lateral
+        ``alignment +- gauge / 2``, m.
+
+    """
+
+    s: FloatArray
+    vertical: FloatArray
+    alignment: FloatArray
+    cross_level: FloatArray
+    gauge: FloatArray
+    period: float | None = None
+    left_vertical: FloatArray = field(init=False, repr=False)
+    right_vertical: FloatArray = field(init=False, repr=False)
+    left_lateral: FloatArray = field(init=False, repr=False)
+    right_lateral: FloatArray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__
+        s = _frozen("s", self.s)
+        set_(self, "s", s)
+        for name in COMPONENTS:
+            arr = _frozen(name, getattr(self, name))
+            if arr.shape != s.shape:
+                raise InvalidArgumentError(
+                    f"`{name}` has shape {arr.shape}, `s` has {s.shape}", argument=name
+                )
+            set_(self, name, arr)
+        if self.period is not None:
+            p = _number("period", self.period, minimum=0.0, strict=True)
+            set_(self, "period", p)
+            if s.ndim != 1 or s.size < 2 or not np.all(np.diff(s) > 0) or s[-1] - s[0] >= p:
+                raise InvalidArgumentError(
+                    "a periodic series needs `s` increasing and spanning less than `period`",
+                    argument="period",
+                    value=p,
+                )
+        half_c = 0.5 * self.cross_level
+        half_g = 0.5 * self.gauge
+        for name, arr in (
+            ("left_vertical", self.vertical + half_c),
+            ("right_vertical", self.vertical - half_c),
+            ("left_lateral", self.alignment + half_g),
+            ("right_lateral", self.alignment - half_g),
+        ):
+            arr.flags.writeable = False
+            set_(self, name, arr)
+
+    @classmethod
+    def zero(cls, length: float, dx: float = DEFAULT_DX) -> Irregularities:
+        """Return a perfect track (all irregularities zero) on the grid of a generated one.
+
+        Parameters
+        ----------
+        length
+            Length of the grid, m.
+        dx
+            Grid step, m (default :data:`DEFAULT_DX`).
+
+        Returns
+        -------
+        Irregularities
+
+        """
+        n = _grid(length, dx)
+        dx = float(dx)
+        z = np.zeros(n)
+        return cls(np.arange(n) * dx, z, z, z, z, period=n * dx)
+
+    @property
+    def cross_level_angle(self) -> FloatArray:
+        """Cross-level as an angle, rad: ``cross_level / RAIL_SPACING`` (left up positive)."""
+        return self.cross_level / RAIL_SPACING
+
+    def at(self, s_query: npt.ArrayLike) -> Irregularities:
+        """Interpolate (linearly) to arbitrary arc lengths.
+
+        Parameters
+        ----------
+        s_query
+            Arc lengths, m, any shape. With :attr:`period` set they wrap around; otherwise
+            they must lie within ``s``.
+
+        Returns
+        -------
+        Irregularities
+            At ``s_query`` (its shape), without a period.
+
+        """
+        s = self.s
+        if s.ndim != 1 or s.size < 2 or not np.all(np.diff(s) > 0):
+            raise InvalidArgumentError(
+                "interpolation needs `s` 1-D and strictly increasing", argument="s"
+            )
+        q = finite_array("s_query", s_query)
+        if self.period is None:
+            flat = q.ravel()
+            _check_entries(
+                "s_query", flat, (flat >= s[0]) & (flat <= s[-1]), f"within [{s[0]}, {s[-1]}] m"
+            )
+        vals = [np.interp(q, s, getattr(self, c), period=self.period) for c in COMPONENTS]
+        return Irregularities(q, *vals)
+
+
+def _grid(length: object, dx: object) -> int:
+    """Validate a grid length and step; return the number of points ``floor(L/dx) + 1``."""
+    step = _number("dx", dx, minimum=0.0, strict=True)
+    ell = _number("length", length, minimum=0.0, strict=True)
+    if ell < step:
+        raise InvalidArgumentError(
+            f"`length` = {ell} m is shorter than the grid step `dx` = {step} m",
+            argument="length",
+            value=ell,
+        )
+    ratio = ell / step
+    if ratio + 1 > _MAX_POINTS:
+        raise InvalidArgumentError(
+            f"`length` / `dx` = {ratio:.3g} points exceed the limit {_MAX_POINTS}",
+            argument="length",
+            value=ell,
+        )
+    return int(math.floor(ratio * (1.0 + 1e-12))) + 1
+
+
+def generate_irregularities(
+    spectrum: IrregularitySpectrum,
+    length: float,
+    dx: float = DEFAULT_DX,
+    *,
+    seed: int | np.random.SeedSequence,
+    wavelength_range: tuple[float, float] = DEFAULT_WAVELENGTH_RANGE,
+) -> Irregularities:
+    """Draw stationary random irregularities from ``spectrum`` (random-phase method).
+
+    On the grid ``s = k dx``, ``k = 0 .. N - 1`` with ``N = floor(length / dx) + 1``, each
+    component is ``x(s) = sum_j a_j cos(Omega_j s + theta_j)`` over the FFT wavenumbers
+    ``Omega_j = 2 pi j / (N dx)`` that lie in the band (excluding 0 and the Nyquist
+    wavenumber), summed by an inverse real FFT. The amplitudes are deterministic,
+    ``a_j^2 / 2 = S(c_j) dOmega_j``: the band is cut into one cell per such bin (half the
+    bin spacing either side, the outermost cells stretched or cut to the band edges),
+    ``dOmega_j`` is the cell's width and ``c_j`` its centre. The phases ``theta_j`` are
+    independent and uniform on ``[0, 2 pi)``, drawn from ``numpy.random.default_rng(seed)``
+    for every bin, component by component in the order of :data:`COMPONENTS`. So the
+    series has zero mean, its variance over the grid equals the band integral of the PSD
+    (to the midpoint rule over the cells), it holds no energy at wavenumbers outside the
+    band, it is close to
+    Gaussian (a sum of many independent phases) and it is exactly periodic with period
+    ``N dx`` (the result's :attr:`Irregularities.period`). The four components are
+    independent.
+
+    Parameters
+    ----------
+    spectrum
+        The spectrum to draw from.
+    length
+        Length of the grid, m (at least the longest wavelength of the band).
+    dx
+        Grid step, m; at most half the shortest wavelength.
+    seed
+        Seed of the random generator (a non-negative int or a ``SeedSequence``); the same
+        seed, length, step and spectrum give the same series.
+    wavelength_range
+        (shortest, longest) wavelength kept, m (default 1 to 80 m, the German spectra's
+        range). Outside a spectrum's stated range its formulas are extended.
+
+    Returns
+    -------
+    Irregularities
+
+    """
+    if not isinstance(spectrum, IrregularitySpectrum):
+        raise InvalidArgumentError(
+            f"`spectrum` must be an IrregularitySpectrum, not {type(spectrum).__name__}",
+            argument="spectrum",
+        )
+    if isinstance(seed, bool) or not (
+        isinstance(seed, np.random.SeedSequence)
+        or (isinstance(seed, numbers.Integral) and int(seed) >= 0)
+    ):
+        raise InvalidArgumentError(
+            f"`seed` must be a non-negative integer or a SeedSequence, not {seed!r}",
+            argument="seed",
+        )
+    n = _grid(length, dx)
+    step = float(dx)
+    lam_lo, lam_hi = _wavelength_band(wavelength_range)
+    if lam_lo < 2.0 * step:
+        raise InvalidArgumentError(
+            f"`dx` = {step} m cannot resolve the shortest wavelength {lam_lo} m of "
+            "`wavelength_range` (needs dx <= shortest / 2)",
+            argument="dx",
+            value=step,
+        )
+    period = n * step
+    if period < lam_hi:
+        raise InvalidArgumentError(
+            f"`length` = {float(length)} m is shorter than the longest wavelength {lam_hi} m "
+            "of `wavelength_range`",
+            argument="length",
+            value=float(length),
+        )
+    d_omega = 2.0 * math.pi / period
+    omega = np.arange(n // 2 + 1) * d_omega
+    w_lo, w_hi = 2.0 * math.pi / lam_hi, 2.0 * math.pi / lam_lo
+    band = (omega >= w_lo) & (omega <= w_hi)
+    band[0] = False  # no mean
+    if n % 2 == 0:
+        band[-1] = False  # the Nyquist bin cannot carry a random phase
+    idx = np.flatnonzero(band)
+    if idx.size == 0:
+        raise InvalidArgumentError(
+            f"`wavelength_range` = ({lam_lo}, {lam_hi}) m holds no wavenumber of the "
+            f"{period} m grid (spacing {d_omega:.3g} rad/m): widen it or lengthen the series",
+            argument="wavelength_range",
+        )
+    # Cells: each bin's half-spacing either side; the outermost cells reach the band edges.
+    left = omega[idx] - 0.5 * d_omega
+    right = omega[idx] + 0.5 * d_omega
+    left[0], right[-1] = w_lo, w_hi
+    width = right - left
+    centre = 0.5 * (left + right)
+
+    rng = np.random.default_rng(seed)
+    series = []
+    for comp_name in COMPONENTS:
+        theta = rng.uniform(0.0, 2.0 * math.pi, size=omega.size)
+        amp = np.zeros(omega.size)
+        amp[idx] = np.sqrt(2.0 * spectrum._component(comp_name)(centre) * width)
+        # irfft: x_k = (2/N) Re(sum X_j e^{2 pi i j k / N}) for 0 < j < N/2.
+        coeffs = 0.5 * n * amp * np.exp(1j * theta)
+        series.append(np.fft.irfft(coeffs, n=n))
+    return Irregularities(np.arange(n) * step, *series, period=period)
