@@ -4,17 +4,20 @@ For now the contact demo: a tread contact of a high-speed wheel on a 60E1 rail h
 its Hertz ellipse, creep forces by FASTSIM, the fast law and Kalker's linear theory, and
 a PNG of the creep-force curves; then the contact geometry of S1002 wheels on 60E1 rails
 at 1:40 (the defaults while no CHN60/LMA definition is available) with its equivalent
-conicity and a PNG of the contact table. Later stages replace it with the wear cycle.
+conicity and a PNG of the contact table; then the motor car's drive train at 300 km/h
+(traction motor, coupling, helical gear mesh, wheelset on the rail) with the gear
+indices and a PNG of its response. Later stages replace it with the wear cycle.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 import numpy as np
 
-from railwear import contact, geometry, plots, profiles
+from railwear import contact, gear, geometry, plots, profiles
 from railwear.errors import RailwearError
 from railwear.materials import DRY_FRICTION, STEEL_POISSON, STEEL_SHEAR_MODULUS
 
@@ -34,6 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         _contact_demo(args.out)
         _geometry_demo(args.out)
+        _drivetrain_demo(args.out)
         return 0
     except RailwearError as exc:
         print(f"railwear: error: {exc}")
@@ -128,6 +132,38 @@ def _geometry_demo(out: Path) -> None:
         table.primary.wheel_y[:, 0],
         out / "contact_geometry.png",
         title=f"{wheel.name} on {rail.name} 1:40",
+    )
+    print(f"  wrote {png}")
+
+
+def _drivetrain_demo(out: Path) -> None:
+    d = gear.Drivetrain.preset()
+    r = gear.simulate_drivetrain(d, duration=0.5)
+    tail = r.time >= 0.25
+    f_mesh = d.gear.z2 * float(r.omega_wheel[tail].mean()) / (2 * math.pi)
+    print(
+        f"drive train at 300 km/h: gear {d.gear.z2}/{d.gear.z1}, mesh frequency "
+        f"{f_mesh:.0f} Hz, contact ellipse {r.contact_a * 1e3:.2f} x {r.contact_b * 1e3:.2f} mm"
+    )
+    print(
+        f"  mean creep force per wheel {r.creep_force[tail].mean() / 1e3:.2f} kN "
+        f"(creepage {r.creepage[tail].mean():.2e}), motor torque "
+        f"{r.motor_torque[tail].mean():.0f} N m"
+    )
+    print(
+        f"  gear indices: mesh force {r.mesh_force[tail].mean() / 1e3:.2f} kN, std "
+        f"{r.mesh_force[tail].std() / 1e3:.2f} kN; DTE std {r.dte[tail].std() * 1e6:.3f} um; "
+        f"contact stress std {r.stress_hertz[tail].std() / 1e6:.1f} MPa, max "
+        f"{r.stress_hertz[tail].max() / 1e6:.0f} MPa"
+    )
+    png = plots.drivetrain_response(
+        r.time,
+        r.mesh_force,
+        r.dte,
+        r.stress_hertz,
+        f_mesh,
+        out / "drivetrain_response.png",
+        title="Motor-car drive train at 300 km/h (tangent, no irregularities)",
     )
     print(f"  wrote {png}")
 

@@ -102,6 +102,67 @@ def contact_geometry(
     return _save(fig, path)
 
 
+def drivetrain_response(
+    time: npt.NDArray[np.float64],
+    mesh_force: npt.NDArray[np.float64],
+    dte: npt.NDArray[np.float64],
+    stress_hertz: npt.NDArray[np.float64],
+    mesh_frequency: float,
+    path: Path,
+    *,
+    title: str,
+) -> Path:
+    """Plot a drive-train run: its time series and the mesh-force spectrum.
+
+    Mesh force, DTE and contact stress over the last eight mesh periods, and the amplitude
+    spectrum of the mesh force over the second half of the run with the mesh harmonics
+    marked.
+
+    Parameters
+    ----------
+    time
+        Uniform sample times, s.
+    mesh_force, dte, stress_hertz
+        Mesh force (N), dynamic transmission error (m), Hertzian contact stress (Pa).
+    mesh_frequency
+        Mesh frequency, Hz (marked with its harmonics).
+    path
+        PNG file to write.
+    title
+        Plot title.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    """
+    fig, axes = plt.subplots(4, 1, figsize=(7, 9), dpi=120)
+    window = time >= time[-1] - 8.0 / mesh_frequency
+    t_ms = (time[window] - time[window][0]) * 1e3
+    axes[0].plot(t_ms, mesh_force[window] / 1e3)
+    axes[0].set_ylabel("mesh force (kN)")
+    axes[1].plot(t_ms, dte[window] * 1e6)
+    axes[1].set_ylabel("DTE (um)")
+    axes[2].plot(t_ms, stress_hertz[window] / 1e6)
+    axes[2].set_ylabel("contact stress (MPa)")
+    axes[2].set_xlabel("time over the last 8 mesh periods (ms)")
+    half = time >= time[0] + 0.5 * (time[-1] - time[0])
+    f = mesh_force[half] - mesh_force[half].mean()
+    spec = 2.0 * np.abs(np.fft.rfft(f)) / f.size
+    freq = np.fft.rfftfreq(f.size, time[1] - time[0])
+    axes[3].semilogy(freq / 1e3, np.maximum(spec, 1e-3))
+    for k in range(1, 4):
+        axes[3].axvline(k * mesh_frequency / 1e3, color="0.6", ls=":", lw=1)
+    axes[3].set_xlim(0, min(freq[-1], 4.5 * mesh_frequency) / 1e3)
+    axes[3].set_xlabel("frequency (kHz); dotted: mesh frequency and harmonics")
+    axes[3].set_ylabel("mesh force amplitude (N)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title(title)
+    return _save(fig, path)
+
+
 def _save(fig: plt.Figure, path: Path) -> Path:
     """Lay out, write the PNG (creating its folder) and close the figure."""
     fig.tight_layout()

@@ -44,5 +44,22 @@ fn bench_mesh(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_mesh);
+fn bench_traction(c: &mut Criterion) {
+    let (Ok(motor), Ok(ctrl)) = (
+        railwear_gear::TractionMotor::crh380a(),
+        railwear_gear::SpeedController::new(1000.0, 200.0, 1.0),
+    ) else {
+        eprintln!("traction preset failed");
+        return;
+    };
+    let mut w = 500.0;
+    c.bench_function("speed_controller_with_envelope", |b| {
+        b.iter(|| {
+            w += 1e-3;
+            ctrl.evaluate(&motor, black_box(0.01), black_box(900.0), black_box(w))
+        })
+    });
+}
+
+criterion_group!(benches, bench_mesh, bench_traction);
 criterion_main!(benches);
