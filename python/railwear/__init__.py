@@ -2,11 +2,21 @@
 
 Pipeline stages, one module each: ``profiles`` (wheel and rail profiles), ``geometry``
 (wheelset-track contact geometry, equivalent conicity), ``contact`` (Hertz, Kalker,
-FASTSIM), ``gear`` (the traction gear's mesh element); vehicle, wear, cycle and results
-follow.
+FASTSIM), ``gear`` (the traction transmission: gear mesh element, motor, drive train),
+``track`` (track cases and irregularities), ``vehicle`` (the cars on the track); wear,
+cycle and results follow.
 """
 
-from railwear import contact, errors, gear, geometry, profiles
+from railwear import contact, errors, gear, geometry, profiles, track, vehicle
 from railwear._core import __version__
 
-__all__ = ["__version__", "contact", "errors", "gear", "geometry", "profiles"]
+__all__ = [
+    "__version__",
+    "contact",
+    "errors",
+    "gear",
+    "geometry",
+    "profiles",
+    "track",
+    "vehicle",
+]

@@ -94,3 +94,29 @@ def drivetrain_preset_crh380a() -> dict[str, Any]: ...
 def drivetrain_simulate(
     params_dict: dict[str, Any], speed: float, duration: float, dt: float, output_every: int
 ) -> dict[str, Any]: ...
+def car_info(car: str) -> dict[str, Any]: ...
+def car_simulate(
+    car: str,
+    wheel_y: _F,
+    wheel_z: _F,
+    rail_y: _F,
+    rail_z: _F,
+    mounting: dict[str, float],
+    track_s0: float,
+    track_ds: float,
+    curvature: _F,
+    cant: _F,
+    irr_s0: float,
+    irr_ds: float,
+    irregularity: list[_F],
+    speed: float,
+    s_start: float,
+    duration: float,
+    dt: float,
+    output_every: int,
+    mu: float,
+    table_y_max: float,
+    table_dy: float,
+    quotient_limit: float,
+    initial_lateral: float,
+) -> dict[str, Any]: ...

@@ -25,7 +25,7 @@
 
 use crate::error::{finite, poisson, positive, Result};
 use crate::fastsim::{CreepForces, Grid, Problem, TractionBound};
-use crate::kalker::coefficients_for_ratio;
+use crate::kalker::{coefficients_for_ratio, KalkerCoefficients};
 use rayon::prelude::*;
 use std::sync::OnceLock;
 
@@ -256,14 +256,32 @@ impl CreepTable {
     ) -> Result<CreepForces> {
         positive("a", a)?;
         positive("b", b)?;
+        poisson("poisson", poisson_ratio)?;
+        let c = coefficients_for_ratio(a / b, poisson_ratio);
+        self.creep_forces_with(a, b, normal_force, creep, mu, shear_modulus, &c)
+    }
+
+    /// [`Self::creep_forces`] with Kalker's coefficients given (the time loop tabulates
+    /// them per contact-table entry: they depend on b/a and ν only).
+    #[allow(clippy::too_many_arguments)]
+    pub fn creep_forces_with(
+        &self,
+        a: f64,
+        b: f64,
+        normal_force: f64,
+        creep: [f64; 3],
+        mu: f64,
+        shear_modulus: f64,
+        c: &KalkerCoefficients,
+    ) -> Result<CreepForces> {
+        positive("a", a)?;
+        positive("b", b)?;
         positive("normal_force", normal_force)?;
         positive("mu", mu)?;
         positive("shear_modulus", shear_modulus)?;
-        poisson("poisson", poisson_ratio)?;
         for (name, v) in [("xi", creep[0]), ("eta", creep[1]), ("phi", creep[2])] {
             finite(name, v)?;
         }
-        let c = coefficients_for_ratio(a / b, poisson_ratio);
         let mun = mu * normal_force;
         let k = shear_modulus * a * b / (3.0 * mun);
         let n = [

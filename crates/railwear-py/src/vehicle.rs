@@ -1,16 +1,24 @@
 //! Bindings of `railwear-vehicle`: the standalone drive train. Parameters cross as one
 //! flat dict (the gear as its spec dict); results come back as a dict of numpy arrays.
 
-use crate::convert::dict_item;
+use crate::convert::{dict_item, slice};
 use crate::errors::{gear_error, vehicle_error};
 use crate::gear::{pair, spec_dict};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use railwear_contact::hertz::{STEEL_POISSON, STEEL_YOUNG};
+use railwear_contact::Mounting;
 use railwear_gear::{Coupling, SpeedController, TractionMotor};
+use railwear_vehicle::car::{CarModel, CarSpec, Element};
 use railwear_vehicle::drivetrain::{
     simulate_drivetrain, Drivetrain, DrivetrainHistory, DrivetrainParams, MotorDrive,
 };
+use railwear_vehicle::preset;
+use railwear_vehicle::run::{run_car, CarHistory, SafetyLimits, CONTACT_FIELDS};
+use railwear_vehicle::track::Track;
+use railwear_vehicle::wheelrail::{ContactLaw, ContactTable};
+use railwear_vehicle::VehicleError;
 
 fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
     dict_item(d, key, "drive-train parameters")
@@ -175,7 +183,149 @@ fn drivetrain_simulate<'py>(
     Ok(out)
 }
 
+/// The preset car specs by name.
+fn car_spec(py: Python<'_>, car: &str) -> PyResult<CarSpec> {
+    match car {
+        "unpowered" => Ok(preset::unpowered_crh380a()),
+        other => Err(crate::errors::argument_error(
+            py,
+            "car",
+            format!("unknown car `{other}`: the presets are \"unpowered\""),
+        )),
+    }
+}
+
+/// Degrees of freedom, body names and static wheel load of a preset car.
+#[pyfunction]
+fn car_info<'py>(py: Python<'py>, car: &str) -> PyResult<Bound<'py, PyDict>> {
+    let spec = car_spec(py, car)?;
+    let d = PyDict::new(py);
+    d.set_item("name", spec.name.clone())?;
+    d.set_item("dof", spec.dof())?;
+    d.set_item(
+        "bodies",
+        spec.bodies
+            .iter()
+            .map(|b| b.name.clone())
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "elements",
+        spec.elements
+            .iter()
+            .map(|e| match e {
+                Element::Bushing { name, .. }
+                | Element::SeriesDamper { name, .. }
+                | Element::BumpStop { name, .. } => name.clone(),
+            })
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item("static_wheel_load", preset::static_wheel_load(&spec))?;
+    d.set_item("wheel_radius", spec.wheel_radius)?;
+    d.set_item("contact_fields", CONTACT_FIELDS.to_vec())?;
+    Ok(d)
+}
+
+/// Runs a preset car on a track; returns a dict of arrays (contacts shaped
+/// (samples, wheels, 2, fields), coordinates (samples, dof)).
+#[pyfunction]
+#[pyo3(signature = (car, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral))]
+#[allow(clippy::too_many_arguments)]
+fn car_simulate<'py>(
+    py: Python<'py>,
+    car: &str,
+    wheel_y: PyReadonlyArray1<'py, f64>,
+    wheel_z: PyReadonlyArray1<'py, f64>,
+    rail_y: PyReadonlyArray1<'py, f64>,
+    rail_z: PyReadonlyArray1<'py, f64>,
+    mounting: &Bound<'py, PyDict>,
+    track_s0: f64,
+    track_ds: f64,
+    curvature: PyReadonlyArray1<'py, f64>,
+    cant: PyReadonlyArray1<'py, f64>,
+    irr_s0: f64,
+    irr_ds: f64,
+    irregularity: [PyReadonlyArray1<'py, f64>; 4],
+    speed: f64,
+    s_start: f64,
+    duration: f64,
+    dt: f64,
+    output_every: usize,
+    mu: f64,
+    table_y_max: f64,
+    table_dy: f64,
+    quotient_limit: f64,
+    initial_lateral: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec = car_spec(py, car)?;
+    let m = Mounting {
+        nominal_radius: dict_item(mounting, "nominal_radius", "mounting")?,
+        flange_back: dict_item(mounting, "flange_back", "mounting")?,
+        taping_line_offset: dict_item(mounting, "taping_line_offset", "mounting")?,
+        gauge: dict_item(mounting, "gauge", "mounting")?,
+        gauge_depth: dict_item(mounting, "gauge_depth", "mounting")?,
+        inclination: dict_item(mounting, "inclination", "mounting")?,
+    };
+    let (wy, wz) = (
+        slice(py, "wheel_y", &wheel_y)?,
+        slice(py, "wheel_z", &wheel_z)?,
+    );
+    let (ry, rz) = (slice(py, "rail_y", &rail_y)?, slice(py, "rail_z", &rail_z)?);
+    let kappa = slice(py, "curvature", &curvature)?.to_vec();
+    let phi = slice(py, "cant", &cant)?.to_vec();
+    let names = [
+        "left_lateral",
+        "left_vertical",
+        "right_lateral",
+        "right_vertical",
+    ];
+    let mut irr: [Vec<f64>; 4] = Default::default();
+    for (k, a) in irregularity.iter().enumerate() {
+        irr[k] = slice(py, names[k], a)?.to_vec();
+    }
+    let wheel_load = preset::static_wheel_load(&spec);
+    let hist = py
+        .detach(|| -> Result<(CarHistory, usize), VehicleError> {
+            let table =
+                ContactTable::build((wy, wz), (ry, rz), m, table_y_max, table_dy, STEEL_POISSON)?;
+            let track = Track::new(track_s0, track_ds, kappa, phi, irr_s0, irr_ds, irr)?;
+            let law = ContactLaw {
+                mu,
+                shear_modulus: STEEL_YOUNG / (2.0 * (1.0 + STEEL_POISSON)),
+                poisson: STEEL_POISSON,
+            };
+            let mut model = CarModel::new(spec, table, law, track, speed, s_start)?;
+            let mut x = model.initial_state(wheel_load)?;
+            // A lateral offset of the wheelsets, for stability runs.
+            for &w in model.wheelsets() {
+                x[model.dof_start(w) + 1] = initial_lateral;
+            }
+            let limits = SafetyLimits {
+                quotient: quotient_limit,
+                ..SafetyLimits::default()
+            };
+            let h = run_car(&mut model, &mut x, duration, dt, output_every, limits)?;
+            Ok((h, model.dof()))
+        })
+        .map_err(|e| vehicle_error(py, e))?;
+    let (h, dof) = hist;
+    let n = h.time.len();
+    let out = PyDict::new(py);
+    out.set_item("time", PyArray1::from_vec(py, h.time))?;
+    out.set_item("position", PyArray1::from_vec(py, h.position))?;
+    let contacts =
+        PyArray1::from_vec(py, h.contacts).reshape([n, h.n_wheels, 2, CONTACT_FIELDS.len()])?;
+    out.set_item("contacts", contacts)?;
+    out.set_item(
+        "coordinates",
+        PyArray1::from_vec(py, h.coordinates).reshape([n, dof])?,
+    )?;
+    Ok(out)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(car_info, m)?)?;
+    m.add_function(wrap_pyfunction!(car_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(drivetrain_preset_crh380a, m)?)?;
     m.add_function(wrap_pyfunction!(drivetrain_simulate, m)?)?;
     Ok(())

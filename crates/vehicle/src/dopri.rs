@@ -3,6 +3,7 @@
 //! Coefficients, error norm and step controller follow Hairer, Nørsett & Wanner,
 //! "Solving Ordinary Differential Equations I", 2nd ed., sec. II.4–II.5 (DOPRI5).
 
+use crate::integrator::{check_initial_state, IntegrationStats, Integrator, OutputGrid};
 use crate::{check_dims, finite, first_non_finite, positive, System, VehicleError};
 
 // Butcher tableau of Dormand & Prince (1980).
@@ -38,6 +39,14 @@ const E4: f64 = 71.0 / 1920.0;
 const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
+// Dense output: weights d_i of the last term of the order-4 continuous extension of
+// Dormand & Prince, as in Hairer's dopri5.f (HNW I, sec. II.6); d2 = 0.
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
 
 /// Options of [`DormandPrince`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,12 +58,13 @@ pub struct AdaptiveOptions {
     /// Initial step (s); `None` selects it automatically (Hairer's starting-step
     /// heuristic).
     pub h_init: Option<f64>,
-    /// Largest step (s); infinity for no limit.
+    /// Largest step (s); infinity for no limit. The step that lands on the end time may
+    /// be up to 1 % longer, rather than leaving a sliver step (as in Hairer's DOPRI5).
     pub h_max: f64,
     /// Smallest step (s) before [`VehicleError::StepSizeTooSmall`]; 0 means only the
     /// floating-point floor 16 eps |t|.
     pub h_min: f64,
-    /// Budget of attempted steps per `integrate` call.
+    /// Budget of attempted steps per `integrate` or `integrate_to` call.
     pub max_steps: usize,
 }
 
@@ -88,18 +98,94 @@ pub struct AdaptiveStats {
 }
 
 /// Adaptive Dormand–Prince 5(4) integrator with buffers sized once at construction.
+///
+/// Through [`Integrator::integrate_to`] it reports states at arbitrary output times by
+/// its dense output, so the output grid never constrains the step size.
 #[derive(Debug, Clone)]
 pub struct DormandPrince {
     opts: AdaptiveOptions,
     k: [Vec<f64>; 7],
     y_stage: Vec<f64>,
     y_new: Vec<f64>,
+    dense: Dense,
+}
+
+/// An accepted step as seen by the step loop's callback, before the state advances.
+struct AcceptedStep<'a> {
+    /// Start of the step (s).
+    t: f64,
+    /// Step size (s).
+    h: f64,
+    /// End of the step (s), exactly `t_end` for the last step.
+    t_new: f64,
+    /// State at `t_new`.
+    y1: &'a [f64],
+    /// Stages; `k[0]` = f(t, y0), `k[6]` = f(t_new, y1).
+    k: &'a [Vec<f64>; 7],
+}
+
+/// Buffers of the dense output: the interpolation coefficients of one step and the
+/// interpolated state.
+#[derive(Debug, Clone)]
+struct Dense {
+    /// Hairer's CONT(2..5) of `CONTD5`: y1 − y0, h k1 − (y1 − y0),
+    /// (y1 − y0) − h k7 − `cont[1]`, h Σ d_i k_i (CONT(1) = y0 is the state itself).
+    cont: [Vec<f64>; 4],
+    /// Interpolated state.
+    y_out: Vec<f64>,
+}
+
+impl Dense {
+    fn new(dim: usize) -> Self {
+        Self {
+            cont: std::array::from_fn(|_| vec![0.0; dim]),
+            y_out: vec![0.0; dim],
+        }
+    }
+
+    /// Computes the interpolation coefficients of `step` from its start state `y0`.
+    fn prepare(&mut self, step: &AcceptedStep<'_>, y0: &[f64]) {
+        let h = step.h;
+        let [k1, _, k3, k4, k5, k6, k7] = step.k;
+        let [c1, c2, c3, c4] = &mut self.cont;
+        for i in 0..y0.len() {
+            let ydiff = step.y1[i] - y0[i];
+            let bspl = h * k1[i] - ydiff;
+            c1[i] = ydiff;
+            c2[i] = bspl;
+            c3[i] = ydiff - h * k7[i] - bspl;
+            c4[i] =
+                h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+        }
+    }
+
+    /// Writes the interpolated state at `t_out` (in the prepared step) into `y_out`
+    /// (Hairer's `CONTD5`); a non-finite entry is [`VehicleError::Unstable`].
+    fn eval(
+        &mut self,
+        step: &AcceptedStep<'_>,
+        y0: &[f64],
+        t_out: f64,
+    ) -> Result<(), VehicleError> {
+        let s = (t_out - step.t) / step.h;
+        let s1 = 1.0 - s;
+        let [c1, c2, c3, c4] = &self.cont;
+        for (i, y) in self.y_out.iter_mut().enumerate() {
+            *y = y0[i] + s * (c1[i] + s1 * (c2[i] + s * (c3[i] + s1 * c4[i])));
+        }
+        match first_non_finite(&self.y_out) {
+            Some(index) => Err(VehicleError::Unstable { t: t_out, index }),
+            None => Ok(()),
+        }
+    }
 }
 
 // Safety factor and step-ratio bounds of the controller (Hairer's DOPRI5 defaults).
 const SAFETY: f64 = 0.9;
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 10.0;
+// The last step may be this much longer than proposed to land on t_end (Hairer: 1.01).
+const LAST_STRETCH: f64 = 1.01;
 
 impl DormandPrince {
     /// Creates an integrator for systems of dimension `dim` (> 0) with options `opts`.
@@ -142,6 +228,7 @@ impl DormandPrince {
             k: std::array::from_fn(|_| vec![0.0; dim]),
             y_stage: vec![0.0; dim],
             y_new: vec![0.0; dim],
+            dense: Dense::new(dim),
         })
     }
 
@@ -169,8 +256,7 @@ impl DormandPrince {
         x: &mut [f64],
         mut observer: F,
     ) -> Result<AdaptiveStats, VehicleError> {
-        let n = self.dim();
-        check_dims(n, sys, x)?;
+        check_dims(self.dim(), sys, x)?;
         finite("t0", t0)?;
         finite("t_end", t_end)?;
         if t_end <= t0 {
@@ -180,15 +266,31 @@ impl DormandPrince {
                 reason: "must be > t0 (forward integration only)",
             });
         }
-        if let Some(index) = first_non_finite(x) {
-            return Err(VehicleError::InvalidArgument {
-                name: "x",
-                value: x[index],
-                reason: "initial state must be finite",
-            });
-        }
-        let mut stats = AdaptiveStats::default();
+        check_initial_state(x)?;
         observer(t0, x);
+        self.drive(sys, t0, t_end, x, |step, _x, _dense| {
+            observer(step.t_new, step.y1);
+            Ok(())
+        })
+    }
+
+    /// The step loop shared by [`DormandPrince::integrate`] and
+    /// [`Integrator::integrate_to`] (arguments already validated, the observer already
+    /// called at `t0`). `on_accept(step, x, dense)` runs after each accepted step while
+    /// `x` still holds the state at the step's start; an error from it stops the loop.
+    fn drive<S, F>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t_end: f64,
+        x: &mut [f64],
+        mut on_accept: F,
+    ) -> Result<AdaptiveStats, VehicleError>
+    where
+        S: System,
+        F: FnMut(&AcceptedStep<'_>, &mut [f64], &mut Dense) -> Result<(), VehicleError>,
+    {
+        let mut stats = AdaptiveStats::default();
         sys.rhs(t0, x, &mut self.k[0])?;
         stats.rhs_evals += 1;
         let mut h = match self.opts.h_init {
@@ -209,8 +311,9 @@ impl DormandPrince {
             if h < floor {
                 return Err(VehicleError::StepSizeTooSmall { t, h });
             }
-            // Land exactly on t_end rather than stepping past it.
-            let last = t + h >= t_end;
+            // Land exactly on t_end; stretch the step by up to 1 % rather than leave a
+            // sliver step behind (Hairer's DOPRI5 rule).
+            let last = t + LAST_STRETCH * h >= t_end;
             let h_try = if last { t_end - t } else { h };
             let err = self.attempt(sys, t, x, h_try)?;
             stats.rhs_evals += 6;
@@ -219,12 +322,19 @@ impl DormandPrince {
                 if let Some(index) = first_non_finite(&self.y_new) {
                     return Err(VehicleError::Unstable { t: t_new, index });
                 }
+                stats.accepted += 1;
+                let step = AcceptedStep {
+                    t,
+                    h: h_try,
+                    t_new,
+                    y1: &self.y_new,
+                    k: &self.k,
+                };
+                on_accept(&step, x, &mut self.dense)?;
                 x.copy_from_slice(&self.y_new);
                 // FSAL: the last stage is f(t_new, x_new).
                 self.k.swap(0, 6);
                 t = t_new;
-                stats.accepted += 1;
-                observer(t, x);
                 let mut fac = SAFETY * err.max(1e-10).powf(-0.2);
                 fac = fac.clamp(FAC_MIN, if last_rejected { 1.0 } else { FAC_MAX });
                 h = (h_try * fac).min(self.opts.h_max);
@@ -245,8 +355,8 @@ impl DormandPrince {
         Ok(stats)
     }
 
-    /// One trial step of size `h` from (t, x) with k[0] = f(t, x). Writes the 5th-order
-    /// result into `y_new`, the last stage into k[6], and returns the scaled RMS error
+    /// One trial step of size `h` from (t, x) with `k[0]` = f(t, x). Writes the 5th-order
+    /// result into `y_new`, the last stage into `k[6]`, and returns the scaled RMS error
     /// (infinity if not finite).
     fn attempt<S: System>(
         &mut self,
@@ -296,7 +406,7 @@ impl DormandPrince {
         Ok(if err.is_finite() { err } else { f64::INFINITY })
     }
 
-    /// Hairer's starting step (HNW I, sec. II.4): uses k[0] = f(t0, x0); k[1], k[2] as
+    /// Hairer's starting step (HNW I, sec. II.4): uses `k[0]` = f(t0, x0); `k[1]`, `k[2]` as
     /// scratch.
     fn initial_step<S: System>(
         &mut self,
@@ -341,5 +451,71 @@ impl DormandPrince {
             (0.01 / m).powf(0.2)
         };
         Ok((100.0 * h0).min(h1))
+    }
+}
+
+impl Integrator for DormandPrince {
+    fn dim(&self) -> usize {
+        self.y_new.len()
+    }
+
+    /// Adaptive steps as in [`DormandPrince::integrate`]; the observer gets the states
+    /// at the output times from the 4th-order continuous extension of Dormand & Prince
+    /// (Hairer's dopri5.f `CONTD5`), or the step's own 5th-order state when an output
+    /// time coincides with a step end (always for `t_end`). The output times do not
+    /// affect the step sizes. No allocation.
+    ///
+    /// `stats.steps` counts accepted steps; `stats.rejected` rejected attempts.
+    fn integrate_to<S, F>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        x: &mut [f64],
+        t_end: f64,
+        output_dt: f64,
+        mut observer: F,
+    ) -> Result<IntegrationStats, VehicleError>
+    where
+        S: System,
+        F: FnMut(f64, &[f64]) -> Result<(), VehicleError>,
+    {
+        check_dims(self.dim(), sys, x)?;
+        let grid = OutputGrid::new(t0, t_end, output_dt)?;
+        check_initial_state(x)?;
+        observer(grid.time(0), x)?;
+        let mut next = 1usize;
+        let stats = self.drive(sys, t0, t_end, x, |step, x, dense| {
+            let mut prepared = false;
+            // Every output time is <= t_end, so the last step emits all that remain.
+            while next <= grid.last {
+                let t_out = grid.time(next);
+                if t_out > step.t_new {
+                    break;
+                }
+                if t_out == step.t_new {
+                    if let Err(e) = observer(t_out, step.y1) {
+                        x.copy_from_slice(step.y1);
+                        return Err(e);
+                    }
+                } else {
+                    if !prepared {
+                        dense.prepare(step, x);
+                        prepared = true;
+                    }
+                    dense.eval(step, x, t_out)?;
+                    if let Err(e) = observer(t_out, &dense.y_out) {
+                        x.copy_from_slice(&dense.y_out);
+                        return Err(e);
+                    }
+                }
+                next += 1;
+            }
+            Ok(())
+        })?;
+        Ok(IntegrationStats {
+            steps: stats.accepted,
+            rejected: stats.rejected,
+            rhs_evals: stats.rhs_evals,
+        })
     }
 }

@@ -554,23 +554,7 @@ pub fn simulate_drivetrain(
     dt: f64,
     output_every: usize,
 ) -> Result<DrivetrainHistory, VehicleError> {
-    positive("duration", duration)?;
-    positive("dt", dt)?;
-    if output_every == 0 {
-        return Err(VehicleError::InvalidArgument {
-            name: "output_every",
-            value: 0.0,
-            reason: "must be >= 1",
-        });
-    }
-    let n_steps = (duration / dt).round() as usize;
-    if n_steps == 0 || n_steps > 2_000_000_000 {
-        return Err(VehicleError::InvalidArgument {
-            name: "dt",
-            value: dt,
-            reason: "duration / dt must give between 1 and 2e9 steps",
-        });
-    }
+    let n_steps = crate::fixed_steps(duration, dt, output_every)?;
     let mut rk = crate::Rk4::new(DRIVETRAIN_DIM)?;
     let mut hist = DrivetrainHistory::with_capacity(n_steps / output_every + 1);
     hist.push(sys, 0.0, x0)?;

@@ -14,9 +14,16 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod car;
 mod dopri;
 pub mod drivetrain;
+mod integrator;
+pub use integrator::{IntegrationStats, Integrator};
+pub mod preset;
 mod rk4;
+pub mod run;
+pub mod track;
+pub mod wheelrail;
 
 pub use dopri::{AdaptiveOptions, AdaptiveStats, DormandPrince};
 pub use rk4::Rk4;
@@ -141,4 +148,32 @@ pub(crate) fn positive(name: &'static str, v: f64) -> Result<f64, VehicleError> 
             reason: "must be finite and > 0",
         })
     }
+}
+
+/// Number of fixed steps of `dt` in `duration` for a run recording every `output_every`
+/// steps, with the arguments checked (both times > 0, at least one and at most 2e9
+/// steps, `output_every` >= 1).
+pub(crate) fn fixed_steps(
+    duration: f64,
+    dt: f64,
+    output_every: usize,
+) -> Result<usize, VehicleError> {
+    positive("duration", duration)?;
+    positive("dt", dt)?;
+    if output_every == 0 {
+        return Err(VehicleError::InvalidArgument {
+            name: "output_every",
+            value: 0.0,
+            reason: "must be >= 1",
+        });
+    }
+    let n_steps = (duration / dt).round();
+    if !(1.0..=2e9).contains(&n_steps) {
+        return Err(VehicleError::InvalidArgument {
+            name: "dt",
+            value: dt,
+            reason: "duration / dt must give between 1 and 2e9 steps",
+        });
+    }
+    Ok(n_steps as usize)
 }

@@ -1,0 +1,330 @@
+"""Vehicle dynamics: the multibody cars on a track, and their wheel-rail contact histories.
+
+The models are built and integrated in Rust (crate ``railwear-vehicle``): bodies in
+track-following frames, suspension force elements (linear springs and bushings, dampers
+with series stiffness and blow-off, bump stops, anti-roll bars, traction rods), elastic
+wheel-rail normal contact on a contact table built from the profiles, Hertz ellipses and
+the fast creep law, fixed-step RK4. Python prepares the track (design geometry and
+irregularities from :mod:`railwear.track`) and passes it in bulk.
+
+Conventions: x forward, y left, z up; per wheel arrays have the wheel axis ordered front
+wheelset first, left then right (wheel ``2 w`` is the left wheel of wheelset ``w``); each
+wheel has two contact slots (0 primary, 1 second contact: its normal force is 0 when
+there is none).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy.interpolate import CubicSpline
+
+from railwear import _core, geometry, profiles
+from railwear._args import scalar
+from railwear.errors import InvalidArgumentError
+from railwear.profiles import Profile
+from railwear.track import Irregularities, TrackCase
+
+__all__ = [
+    "DEFAULT_DT",
+    "DEFAULT_OUTPUT_RATE",
+    "FRICTION",
+    "Car",
+    "VehicleResult",
+    "simulate",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+#: Time step of the unpowered car, s. Its fastest modes (wheelsets on the Hertz contact
+#: stiffness, about 200 Hz; axle-box rotation, about 140 Hz) need omega dt well below
+#: RK4's stability limit 2.8: 2e-4 s keeps it under 0.3.
+DEFAULT_DT = 2e-4
+#: Output sampling rate of the contact histories, Hz (one sample per 0.17 m at 300 km/h:
+#: the wear model resolves the 1 m shortest irregularity wavelength).
+DEFAULT_OUTPUT_RATE = 500.0
+#: Wheel-rail friction coefficient. Assumption: 0.3, dry rail (no value in the paper).
+FRICTION = 0.3
+#: Lateral range of the contact table, m, and its step (the flange of S1002 on 60E1 is
+#: reached near 10 mm; beyond 14 mm the wheelset counts as derailed).
+TABLE_Y_MAX = 0.014
+TABLE_DY = 5e-5
+#: Track sampling step for curvature and cant, m.
+TRACK_DS = 0.5
+#: Half the car's wheel span, m (the front wheelset sits 10 m ahead of the car centre).
+CAR_HALF_LENGTH = 11.0
+#: Distance over which irregularities fade in from the start of a run, m (assumption:
+#: long against the 1 m shortest wavelength, short against a track case).
+IRREGULARITY_FADE = 30.0
+#: Step of the irregularities passed to the time loop, m.
+IRREGULARITY_DS = 0.05
+#: EN 14363 derailment quotient limit (Y/Q 0.8 as a 2 m sliding mean).
+QUOTIENT_LIMIT = 0.8
+
+
+@dataclass(frozen=True)
+class Car:
+    """A preset car model (read-only description; the model itself lives in Rust).
+
+    Attributes
+    ----------
+    kind
+        ``"unpowered"`` (or ``"motor"`` once built).
+    name
+        Description.
+    dof
+        Degrees of freedom.
+    bodies, elements
+        Names of the bodies and force elements.
+    static_wheel_load
+        Weight per wheel, N.
+    wheel_radius
+        Nominal rolling radius, m.
+
+    """
+
+    kind: str
+    name: str
+    dof: int
+    bodies: tuple[str, ...]
+    elements: tuple[str, ...]
+    static_wheel_load: float
+    wheel_radius: float
+
+    @classmethod
+    def preset(cls, kind: str) -> Car:
+        """Return the preset car ``kind``.
+
+        ``"unpowered"``: the CRH380A-type trailer car, 15 bodies, 50 DOF. Sources are
+        stated in the Rust preset (``preset.rs``).
+        """
+        d = _core.car_info(kind)
+        return cls(
+            kind=kind,
+            name=d["name"],
+            dof=int(d["dof"]),
+            bodies=tuple(d["bodies"]),
+            elements=tuple(d["elements"]),
+            static_wheel_load=float(d["static_wheel_load"]),
+            wheel_radius=float(d["wheel_radius"]),
+        )
+
+
+@dataclass(frozen=True)
+class VehicleResult:
+    """Histories of a run, one entry per output sample.
+
+    Attributes
+    ----------
+    time
+        s.
+    position
+        Arc length of the car centre, m.
+    speed
+        Running speed, m/s.
+    normal, a, b, xi, eta, phi, fx, fy, mz, wheel_y, radius, angle
+        Per sample, wheel and contact slot (shape (n, wheels, 2)): normal force (N),
+        contact semi-axes along and across the rolling direction (m), creepages
+        (longitudinal, lateral, spin 1/m), creep forces on the wheel in the contact frame
+        (N) and spin moment (N m), contact position on the wheel profile (m, from the
+        taping line, positive to the field side), rolling radius (m), contact angle (rad).
+    track_fx, track_fy, track_fz
+        The whole contact force on the wheel (creep forces and normal force) in track
+        axes, N: the lateral and vertical forces Y and Q of the derailment quotient.
+    coordinates
+        Generalised positions of all bodies (shape (n, dof)).
+    bodies
+        Body names, in the order of the coordinates (6 per rigid body and wheelset:
+        x, y, z, roll, pitch, yaw; 1 per axle box).
+
+    """
+
+    time: FloatArray
+    position: FloatArray
+    speed: float
+    normal: FloatArray
+    a: FloatArray
+    b: FloatArray
+    xi: FloatArray
+    eta: FloatArray
+    phi: FloatArray
+    fx: FloatArray
+    fy: FloatArray
+    mz: FloatArray
+    wheel_y: FloatArray
+    radius: FloatArray
+    angle: FloatArray
+    track_fx: FloatArray
+    track_fy: FloatArray
+    track_fz: FloatArray
+    coordinates: FloatArray
+    bodies: tuple[str, ...]
+
+    def wheelset_lateral(self) -> FloatArray:
+        """Lateral displacement of each wheelset, m (shape (n, wheelsets))."""
+        idx = [6 * i + 1 for i, name in enumerate(self.bodies) if name.startswith("wheelset")]
+        return self.coordinates[:, idx]
+
+
+def _profiles(wheel: Profile | None, rail: Profile | None) -> tuple[Profile, Profile]:
+    w = profiles.load("S1002") if wheel is None else wheel
+    r = profiles.load("60E1") if rail is None else rail
+    for p, kind in ((w, "wheel"), (r, "rail")):
+        if getattr(p, "kind", None) != kind:
+            raise InvalidArgumentError(f"`{kind}_profile` must be a {kind} profile", argument=kind)
+    w, r = (p.mirrored() if p.y_towards == "gauge" else p for p in (w, r))
+    return w, r
+
+
+def _c(a: npt.ArrayLike) -> FloatArray:
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def simulate(
+    car: Car,
+    track_case: TrackCase | None = None,
+    wheel_profile: Profile | None = None,
+    rail_profile: Profile | None = None,
+    *,
+    speed: float = 300 / 3.6,
+    length: float | None = None,
+    irregularities: Irregularities | None = None,
+    dt: float = DEFAULT_DT,
+    output_rate: float = DEFAULT_OUTPUT_RATE,
+    start: float = 0.0,
+    mu: float = FRICTION,
+    initial_lateral: float = 0.0,
+) -> VehicleResult:
+    """Run ``car`` along a track case at a constant speed (Rust, GIL released).
+
+    Parameters
+    ----------
+    car
+        The car (:meth:`Car.preset`).
+    track_case
+        Design geometry; a tangent when None.
+    wheel_profile, rail_profile
+        Profiles; S1002 and 60E1 (inclined 1:40) by default.
+    speed
+        Running speed, m/s.
+    length
+        Distance the car runs, m; the whole case (from ``start``) when None.
+    irregularities
+        Rail irregularities; a perfect track when None.
+    dt
+        RK4 step, s.
+    output_rate
+        Samples per second of the recorded histories (rounded to a whole number of steps).
+    start
+        Arc length of the car centre at t = 0, m.
+    mu
+        Wheel-rail friction coefficient.
+    initial_lateral
+        Lateral displacement of every wheelset at t = 0, m (for stability runs).
+
+    Raises
+    ------
+    InvalidArgumentError
+        Bad arguments, naming the argument.
+    SimulationError
+        The run failed: unstable integration, derailment, wheel lift-off or a derailment
+        quotient beyond its limit; with the time and the position in the message.
+
+    """
+    v = scalar("speed", speed)
+    step = scalar("dt", dt)
+    rate = scalar("output_rate", output_rate)
+    if not (math.isfinite(rate) and rate > 0):
+        raise InvalidArgumentError("`output_rate` must be > 0", argument="output_rate")
+    if not (math.isfinite(v) and v > 0):
+        raise InvalidArgumentError("`speed` must be > 0", argument="speed", value=v)
+    if not (math.isfinite(step) and step > 0):
+        raise InvalidArgumentError("`dt` must be > 0", argument="dt", value=step)
+    s0 = scalar("start", start)
+    if track_case is None:
+        if length is None:
+            raise InvalidArgumentError("give `length` for a tangent", argument="length")
+        end = s0 + scalar("length", length)
+        s_grid = np.array([min(s0, 0.0) - 50.0, end + 50.0])
+        kappa = np.zeros(2)
+        cant = np.zeros(2)
+    else:
+        run = track_case.length - s0 if length is None else scalar("length", length)
+        end = s0 + run
+        # The car spans +-11 m around its centre: sample the geometry beyond both ends.
+        s_grid = np.arange(min(s0, 0.0) - 20.0, end + 20.0 + TRACK_DS, TRACK_DS)
+        sample = track_case.sample(s_grid)
+        kappa, cant = sample.kappa, sample.phi
+    run_length = end - s0
+    if not (math.isfinite(run_length) and run_length > 0):
+        raise InvalidArgumentError("the run must have a positive length", argument="length")
+    if irregularities is None:
+        irr_s0, irr_ds = float(s_grid[0]), float(s_grid[-1] - s_grid[0])
+        irr = [np.zeros(2)] * 4
+    else:
+        # Sampled over the run on the irregularities' own step, faded in over the first
+        # IRREGULARITY_FADE metres after the rear wheelset (the run starts on a perfect
+        # track, where the initial state is in equilibrium).
+        # Resampled by cubic splines through the series' own points onto a fine grid: the
+        # Rust side interpolates linearly, and on the coarse grid the slope kinks at every
+        # node would hit the wheels as impulses at V / dx (333 Hz at 0.25 m).
+        ds_own = float(irregularities.s[1] - irregularities.s[0])
+        own = np.arange(s_grid[0] - 2.0, s_grid[-1] + 2.0 + ds_own, ds_own)
+        coarse = irregularities.at(own)
+        s_irr = np.arange(s_grid[0], s_grid[-1] + IRREGULARITY_DS, IRREGULARITY_DS)
+        irr_s0, irr_ds = float(s_irr[0]), IRREGULARITY_DS
+        u = np.clip((s_irr - (s0 + CAR_HALF_LENGTH)) / IRREGULARITY_FADE, 0.0, 1.0)
+        fade = u * u * (3.0 - 2.0 * u)
+        irr = [
+            CubicSpline(own, getattr(coarse, name))(s_irr) * fade
+            for name in ("left_lateral", "left_vertical", "right_lateral", "right_vertical")
+        ]
+    w, r = _profiles(wheel_profile, rail_profile)
+    mounting = {
+        "nominal_radius": car.wheel_radius,
+        "flange_back": geometry.FLANGE_BACK_CRH380A,
+        "taping_line_offset": geometry.TAPING_LINE_OFFSET,
+        "gauge": geometry.GAUGE,
+        "gauge_depth": geometry.GAUGE_DEPTH,
+        "inclination": geometry.INCLINATION_1_40,
+    }
+    output_every = max(1, round(1.0 / (rate * step)))
+    d = _core.car_simulate(
+        car.kind,
+        _c(w.y),
+        _c(w.z),
+        _c(r.y),
+        _c(r.z),
+        mounting,
+        float(s_grid[0]),
+        float(s_grid[1] - s_grid[0]) if s_grid.size == 2 else TRACK_DS,
+        _c(kappa),
+        _c(cant),
+        irr_s0,
+        irr_ds,
+        [_c(a) for a in irr],
+        v,
+        s0,
+        run_length / v,
+        step,
+        int(output_every),
+        scalar("mu", mu),
+        TABLE_Y_MAX,
+        TABLE_DY,
+        QUOTIENT_LIMIT,
+        scalar("initial_lateral", initial_lateral),
+    )
+    contacts = d["contacts"]
+    fields = _core.car_info(car.kind)["contact_fields"]
+    per = {name: np.ascontiguousarray(contacts[..., k]) for k, name in enumerate(fields)}
+    return VehicleResult(
+        time=d["time"],
+        position=d["position"],
+        speed=v,
+        coordinates=d["coordinates"],
+        bodies=car.bodies,
+        **per,
+    )

@@ -1,0 +1,96 @@
+"""The unpowered car on the track: equilibrium, stability, curving, errors."""
+
+import math
+
+import numpy as np
+import pytest
+
+from railwear import track, vehicle
+from railwear.errors import InvalidArgumentError, SimulationError
+
+CAR = vehicle.Car.preset("unpowered")
+V300 = 300 / 3.6
+
+
+def test_bodies_and_degrees_of_freedom():
+    assert CAR.dof == 50
+    assert len(CAR.bodies) == 15
+    assert sum(b.startswith("wheelset") for b in CAR.bodies) == 4
+    assert sum(b.startswith("axle box") for b in CAR.bodies) == 8
+
+
+def test_static_equilibrium_wheel_loads_share_the_weight():
+    r = vehicle.simulate(CAR, length=150.0)
+    late = r.position > 75.0
+    q = r.track_fz.sum(axis=2)[late].mean(axis=0)
+    # The car's weight over its eight wheels (carbody 43 862.5 kg, frames 2 x 2400 kg,
+    # wheelsets 4 x 1850 kg: the preset's masses).
+    share = (43_862.5 + 2 * 2400 + 4 * 1850) * 9.81 / 8
+    np.testing.assert_allclose(q, share, rtol=5e-3)
+    assert CAR.static_wheel_load == pytest.approx(share, rel=1e-12)
+
+
+def test_tangent_at_300_kmh_is_stable_and_lateral_motion_decays():
+    r = vehicle.simulate(CAR, length=400.0, initial_lateral=0.003)
+    y = np.abs(r.wheelset_lateral())
+    assert y[0].max() == pytest.approx(0.003)
+    assert y[r.time > r.time[-1] - 0.5].max() < 0.1 * 0.003
+
+
+def test_balance_speed_gives_no_unbalanced_lateral_force():
+    # R = 7000 m with 150 mm cant: in the circular curve, the sum of the track-plane
+    # lateral wheel forces is the car's mass times the unbalanced acceleration.
+    case = track.TrackCase(
+        "R7000", radius=7000.0, superelevation=0.15, transition_length=540.0, curve_length=250.0
+    )
+    mass = (43_862.5 + 2 * 2400 + 4 * 1850) * 1.0
+    v_bal = track.balance_speed(7000.0, 0.15)
+    sums = {}
+    for v in (v_bal, V300):
+        r = vehicle.simulate(CAR, case, speed=v, output_rate=200)
+        inside = r.position > 540.0 + 100.0
+        sums[v] = r.track_fy.sum(axis=(1, 2))[inside].mean()
+    weight = mass * 9.81
+    assert abs(sums[v_bal]) < 1e-3 * weight
+    # 300 km/h is a little above the balance speed: the difference matches m * delta a
+    # (the track frame's cant rotates the lateral axis; sign: outwards, to the right).
+    a = track.unbalanced_lateral_acceleration(V300, 7000.0, 0.15)
+    assert sums[V300] - sums[v_bal] == pytest.approx(mass * a * math.cos(0.1), rel=0.15)
+
+
+def test_unpowered_car_has_no_mean_longitudinal_creep_force():
+    r = vehicle.simulate(CAR, length=200.0)
+    late = r.position > 100.0
+    assert np.abs(r.fx[late][:, :, 0].mean(axis=0)).max() < 50.0
+
+
+def test_irregular_track_is_reproducible_and_loads_vary():
+    irr = track.generate_irregularities(track.german_high_speed("low"), 1000.0, seed=7)
+    a = vehicle.simulate(CAR, length=150.0, irregularities=irr)
+    b = vehicle.simulate(CAR, length=150.0, irregularities=irr)
+    np.testing.assert_array_equal(a.normal, b.normal)
+    late = a.position > 60.0
+    q = a.track_fz.sum(axis=2)[late]
+    # Wheel loads vary about their static value, by several per cent at 300 km/h.
+    assert 0.02 < q.std(axis=0).mean() / CAR.static_wheel_load < 0.4
+    assert abs(q.mean() / CAR.static_wheel_load - 1) < 0.02
+
+
+def test_bad_input_is_refused():
+    with pytest.raises(InvalidArgumentError) as info:
+        vehicle.simulate(CAR, length=10.0, speed=-1.0)
+    assert info.value.argument == "speed"
+    with pytest.raises(InvalidArgumentError):
+        vehicle.Car.preset("tram")
+    with pytest.raises(InvalidArgumentError) as info:
+        vehicle.simulate(CAR)
+    assert info.value.argument == "length"
+    with pytest.raises(InvalidArgumentError) as info:
+        vehicle.simulate(CAR, length=10.0, dt=float("nan"))
+    assert info.value.argument == "dt"
+
+
+def test_unstable_integration_is_a_simulation_error():
+    with pytest.raises(SimulationError) as info:
+        vehicle.simulate(CAR, length=50.0, dt=5e-3, initial_lateral=0.002)
+    assert info.value.time is not None
