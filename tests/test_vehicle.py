@@ -94,3 +94,101 @@ def test_unstable_integration_is_a_simulation_error():
     with pytest.raises(SimulationError) as info:
         vehicle.simulate(CAR, length=50.0, dt=5e-3, initial_lateral=0.002)
     assert info.value.time is not None
+
+
+MOTOR = vehicle.Car.preset("motor")
+
+
+@pytest.fixture(scope="module")
+def motor_run():
+    return vehicle.simulate(MOTOR, length=120.0)
+
+
+def test_motor_car_bodies_and_degrees_of_freedom():
+    assert MOTOR.dof == 86
+    assert len(MOTOR.bodies) == 31
+    for part in ("motor housing", "motor rotor", "pinion", "gearbox housing"):
+        assert sum(b.startswith(part) for b in MOTOR.bodies) == 4
+    # The motors' weight is carried: the wheel loads sum to the car's weight.
+    assert MOTOR.static_wheel_load == pytest.approx(
+        (43_862.5 + 2 * 2400 + 4 * 1850 + 4 * 635) * 9.81 / 8, rel=1e-12
+    )
+
+
+def test_motor_car_wheel_loads_carry_its_weight(motor_run):
+    late = motor_run.position > 60.0
+    q = motor_run.track_fz.sum(axis=2)[late].mean(axis=0)
+    assert q.sum() == pytest.approx(8 * MOTOR.static_wheel_load, rel=5e-3)
+
+
+def test_traction_balances_running_resistance(motor_run):
+    # The paper: about 3.3 kN mean longitudinal creep force per motor-car wheel at
+    # 300 km/h (the preset's running resistance is calibrated to it); the unpowered car
+    # none.
+    late = motor_run.position > 60.0
+    fx = motor_run.fx[late][:, :, 0].mean(axis=0)
+    np.testing.assert_allclose(fx, 3.3e3, rtol=0.05)
+    # The motor car's longitudinal creepage exceeds the unpowered car's.
+    t = vehicle.simulate(CAR, length=120.0)
+    xi_m = np.abs(motor_run.xi[late][:, :, 0]).mean()
+    xi_t = np.abs(t.xi[t.position > 60.0][:, :, 0]).mean()
+    assert xi_m > 100 * xi_t
+    # Drive flank in contact, motors inside their envelope.
+    assert np.all(motor_run.contact_state[late] == 1.0)
+    assert np.all(motor_run.motor_torque[late] > 0)
+
+
+def test_multirate_drive_integration_matches_single_rate():
+    irr = track.generate_irregularities(track.german_high_speed("low"), 1000.0, seed=3)
+    kw = dict(length=60.0, irregularities=irr, output_rate=500)
+    single = vehicle.simulate(MOTOR, dt=1e-5, drive_step=None, **kw)
+    multi = vehicle.simulate(MOTOR, **kw)
+    for key, tol in (("mesh_force_mean", 1e-3), ("mesh_force_std", 0.05), ("dte_std", 0.05)):
+        np.testing.assert_allclose(
+            multi.gear_statistics[key], single.gear_statistics[key], rtol=tol, err_msg=key
+        )
+    late = single.position > 40.0
+    np.testing.assert_allclose(
+        multi.fx[late][:, :, 0].mean(axis=0), single.fx[late][:, :, 0].mean(axis=0), rtol=0.02
+    )
+
+
+def test_gear_statistics_are_physical(motor_run):
+    g = motor_run.gear_statistics
+    # Mean mesh force: the motor torque over the pinion's base radius (statics).
+    rb1 = (
+        29
+        * 0.006
+        / math.cos(math.radians(20))
+        * math.cos(math.atan(math.tan(math.radians(20)) / math.cos(math.radians(20))))
+        / 2
+    )
+    torque = motor_run.motor_torque[motor_run.position > 60.0].mean()
+    np.testing.assert_allclose(g["mesh_force_mean"], torque / rb1, rtol=0.01)
+    assert np.all(g["mesh_force_std"] > 0) and np.all(g["stress_hertz_max"] > 0)
+    assert np.all(g["stress_hertz_max"] >= g["stress_hertz_mean"])
+
+
+def test_critical_speed_is_above_300_kmh():
+    # A 4 mm lateral kick at 400 km/h on nominal profiles dies out: the hunting (critical)
+    # speed of the preset is above the 300 km/h of operation (measured: stable to
+    # 700 km/h, flange climbing at 800 km/h after a 7 mm kick; VALIDATION.md).
+    v = 400 / 3.6
+    r = vehicle.simulate(CAR, length=v * 3.0, speed=v, initial_lateral=0.004, output_rate=200)
+    y = np.abs(r.wheelset_lateral())
+    assert y[r.time > r.time[-1] - 0.5].max() < 0.25 * 0.004
+
+
+def test_adaptive_integrator_agrees_with_rk4():
+    irr = track.generate_irregularities(track.german_high_speed("low"), 1000.0, seed=3)
+    a = vehicle.simulate(CAR, length=120.0, irregularities=irr)
+    b = vehicle.simulate(CAR, length=120.0, irregularities=irr, integrator="dopri5")
+    late = a.position > 60.0
+    np.testing.assert_allclose(
+        b.track_fz.sum(axis=2)[late].std(axis=0),
+        a.track_fz.sum(axis=2)[late].std(axis=0),
+        rtol=0.05,
+    )
+    np.testing.assert_allclose(b.wheelset_lateral(), a.wheelset_lateral(), atol=2e-4)
+    with pytest.raises(InvalidArgumentError):
+        vehicle.simulate(CAR, length=10.0, integrator="euler")

@@ -119,4 +119,8 @@ def car_simulate(
     table_dy: float,
     quotient_limit: float,
     initial_lateral: float,
+    drive_substeps: int,
+    integrator: str,
+    rtol: float,
+    atol: float,
 ) -> dict[str, Any]: ...

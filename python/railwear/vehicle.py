@@ -39,10 +39,16 @@ __all__ = [
 
 FloatArray = npt.NDArray[np.float64]
 
-#: Time step of the unpowered car, s. Its fastest modes (wheelsets on the Hertz contact
-#: stiffness, about 200 Hz; axle-box rotation, about 140 Hz) need omega dt well below
-#: RK4's stability limit 2.8: 2e-4 s keeps it under 0.3.
-DEFAULT_DT = 2e-4
+#: Time step of the unpowered car, s. Its fastest mode, the wheel on the Hertz contact
+#: against the rail mass (about 500 Hz), keeps omega dt = 1.3 below RK4's stability
+#: limit 2.8; measured on R 7000 m with German low irregularities at 300 km/h, 4e-4 s
+#: gives the wheel-load, lateral-force, creepage and wheelset-displacement statistics of
+#: 1e-4 s to 1 % (BENCHMARKS.md).
+DEFAULT_DT = 4e-4
+#: Step of the motor car's drives inside each car step, s: 20 steps per gear-mesh period
+#: at 300 km/h (mesh frequency about 2.5 kHz; the pinion's mode on the mesh stiffness
+#: about 1.7 kHz): ../shared/design/HARD-PARTS.md asks for 10 to 20.
+DRIVE_STEP = 2e-5
 #: Output sampling rate of the contact histories, Hz (one sample per 0.17 m at 300 km/h:
 #: the wear model resolves the 1 m shortest irregularity wavelength).
 DEFAULT_OUTPUT_RATE = 500.0
@@ -98,8 +104,9 @@ class Car:
     def preset(cls, kind: str) -> Car:
         """Return the preset car ``kind``.
 
-        ``"unpowered"``: the CRH380A-type trailer car, 15 bodies, 50 DOF. Sources are
-        stated in the Rust preset (``preset.rs``).
+        ``"unpowered"``: the CRH380A-type trailer car, 15 bodies, 50 DOF; ``"motor"``: the
+        motor car, 31 bodies, 86 DOF (traction motor housing, rotor, pinion and gearbox
+        housing per axle). Sources are stated in the Rust preset (``preset.rs``).
         """
         d = _core.car_info(kind)
         return cls(
@@ -138,7 +145,18 @@ class VehicleResult:
         Generalised positions of all bodies (shape (n, dof)).
     bodies
         Body names, in the order of the coordinates (6 per rigid body and wheelset:
-        x, y, z, roll, pitch, yaw; 1 per axle box).
+        x, y, z, roll, pitch, yaw; 1 per axle box, rotor, pinion and gearbox housing).
+    mesh_force, dte, stress_nominal, stress_hertz, contact_state, motor_torque, coupling_torque
+        Per sample and drive (shape (n, drives); 0 drives on the unpowered car): gear mesh
+        force (N), dynamic transmission error (m, Eq. 3), ISO 6336-2 nominal and Hertzian
+        contact stress (Pa), contact state (1 drive flank, 0 separated, -1 back flank),
+        motor and coupling torque (N m).
+    gear_statistics
+        Per drive (arrays of length drives), over every drive step of the run rather than
+        the output samples (which alias at the mesh frequency): ``mesh_force_mean``,
+        ``mesh_force_std``, ``mesh_force_max`` (N), ``dte_mean``, ``dte_std`` (m),
+        ``stress_hertz_mean``, ``stress_hertz_std``, ``stress_hertz_max``,
+        ``stress_nominal_mean``, ``stress_nominal_std`` (Pa).
 
     """
 
@@ -162,11 +180,27 @@ class VehicleResult:
     track_fz: FloatArray
     coordinates: FloatArray
     bodies: tuple[str, ...]
+    mesh_force: FloatArray
+    dte: FloatArray
+    stress_nominal: FloatArray
+    stress_hertz: FloatArray
+    contact_state: FloatArray
+    motor_torque: FloatArray
+    coupling_torque: FloatArray
+    gear_statistics: dict[str, FloatArray]
 
     def wheelset_lateral(self) -> FloatArray:
         """Lateral displacement of each wheelset, m (shape (n, wheelsets))."""
-        idx = [6 * i + 1 for i, name in enumerate(self.bodies) if name.startswith("wheelset")]
+        start, idx = 0, []
+        for name in self.bodies:
+            if name.startswith("wheelset"):
+                idx.append(start + 1)
+            start += 1 if _one_dof(name) else 6
         return self.coordinates[:, idx]
+
+
+def _one_dof(body: str) -> bool:
+    return body.startswith(("axle box", "motor rotor", "pinion", "gearbox housing"))
 
 
 def _profiles(wheel: Profile | None, rail: Profile | None) -> tuple[Profile, Profile]:
@@ -197,6 +231,10 @@ def simulate(
     start: float = 0.0,
     mu: float = FRICTION,
     initial_lateral: float = 0.0,
+    drive_step: float | None = DRIVE_STEP,
+    integrator: str = "rk4",
+    rtol: float = 1e-6,
+    atol: float = 1e-8,
 ) -> VehicleResult:
     """Run ``car`` along a track case at a constant speed (Rust, GIL released).
 
@@ -224,6 +262,16 @@ def simulate(
         Wheel-rail friction coefficient.
     initial_lateral
         Lateral displacement of every wheelset at t = 0, m (for stability runs).
+    drive_step
+        Motor car: the step of the multi-rate drive integration, s (rotors and pinions
+        resolve the gear mesh at this step inside each step ``dt`` of the car); None
+        integrates everything at ``dt`` (then ``dt`` must resolve the mesh itself).
+    integrator
+        ``"rk4"`` (fixed step ``dt``, multi-rate drives) or ``"dopri5"`` (adaptive
+        Dormand-Prince 5(4) for everything, ``dt`` its first step, outputs from its dense
+        output; gear statistics then from the output samples).
+    rtol, atol
+        Tolerances of ``"dopri5"``.
 
     Raises
     ------
@@ -292,6 +340,15 @@ def simulate(
         "inclination": geometry.INCLINATION_1_40,
     }
     output_every = max(1, round(1.0 / (rate * step)))
+    if drive_step is None:
+        substeps = 1
+    else:
+        h = scalar("drive_step", drive_step)
+        if not (math.isfinite(h) and 0 < h <= step):
+            raise InvalidArgumentError(
+                "`drive_step` must be > 0 and <= dt", argument="drive_step", value=h
+            )
+        substeps = max(1, round(step / h))
     d = _core.car_simulate(
         car.kind,
         _c(w.y),
@@ -316,15 +373,25 @@ def simulate(
         TABLE_DY,
         QUOTIENT_LIMIT,
         scalar("initial_lateral", initial_lateral),
+        int(substeps),
+        str(integrator),
+        scalar("rtol", rtol),
+        scalar("atol", atol),
     )
     contacts = d["contacts"]
     fields = _core.car_info(car.kind)["contact_fields"]
     per = {name: np.ascontiguousarray(contacts[..., k]) for k, name in enumerate(fields)}
+    info = _core.car_info(car.kind)
+    gear = d["gear"]
+    per.update(
+        {name: np.ascontiguousarray(gear[..., k]) for k, name in enumerate(info["gear_fields"])}
+    )
     return VehicleResult(
         time=d["time"],
         position=d["position"],
         speed=v,
         coordinates=d["coordinates"],
         bodies=car.bodies,
+        gear_statistics=dict(d["gear_statistics"]),
         **per,
     )

@@ -15,9 +15,12 @@ use railwear_vehicle::drivetrain::{
     simulate_drivetrain, Drivetrain, DrivetrainHistory, DrivetrainParams, MotorDrive,
 };
 use railwear_vehicle::preset;
-use railwear_vehicle::run::{run_car, CarHistory, SafetyLimits, CONTACT_FIELDS};
+use railwear_vehicle::run::{
+    run_car, CarHistory, Integration, SafetyLimits, CONTACT_FIELDS, GEAR_FIELDS, GEAR_STATISTICS,
+};
 use railwear_vehicle::track::Track;
 use railwear_vehicle::wheelrail::{ContactLaw, ContactTable};
+use railwear_vehicle::AdaptiveOptions;
 use railwear_vehicle::VehicleError;
 
 fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
@@ -187,10 +190,11 @@ fn drivetrain_simulate<'py>(
 fn car_spec(py: Python<'_>, car: &str) -> PyResult<CarSpec> {
     match car {
         "unpowered" => Ok(preset::unpowered_crh380a()),
+        "motor" => Ok(preset::motor_crh380a()),
         other => Err(crate::errors::argument_error(
             py,
             "car",
-            format!("unknown car `{other}`: the presets are \"unpowered\""),
+            format!("unknown car `{other}`: the presets are \"unpowered\" and \"motor\""),
         )),
     }
 }
@@ -223,13 +227,18 @@ fn car_info<'py>(py: Python<'py>, car: &str) -> PyResult<Bound<'py, PyDict>> {
     d.set_item("static_wheel_load", preset::static_wheel_load(&spec))?;
     d.set_item("wheel_radius", spec.wheel_radius)?;
     d.set_item("contact_fields", CONTACT_FIELDS.to_vec())?;
+    d.set_item("gear_fields", GEAR_FIELDS.to_vec())?;
+    d.set_item(
+        "drives",
+        spec.traction.as_ref().map_or(0, |t| t.drives.len()),
+    )?;
     Ok(d)
 }
 
 /// Runs a preset car on a track; returns a dict of arrays (contacts shaped
 /// (samples, wheels, 2, fields), coordinates (samples, dof)).
 #[pyfunction]
-#[pyo3(signature = (car, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral))]
+#[pyo3(signature = (car, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral, drive_substeps, integrator, rtol, atol))]
 #[allow(clippy::too_many_arguments)]
 fn car_simulate<'py>(
     py: Python<'py>,
@@ -256,8 +265,28 @@ fn car_simulate<'py>(
     table_dy: f64,
     quotient_limit: f64,
     initial_lateral: f64,
+    drive_substeps: usize,
+    integrator: &str,
+    rtol: f64,
+    atol: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let spec = car_spec(py, car)?;
+    let integration = match integrator {
+        "rk4" => Integration::Rk4 { drive_substeps },
+        "dopri5" => Integration::Adaptive(AdaptiveOptions {
+            rtol,
+            atol,
+            h_init: Some(dt),
+            ..AdaptiveOptions::default()
+        }),
+        other => {
+            return Err(crate::errors::argument_error(
+                py,
+                "integrator",
+                format!("unknown integrator `{other}`: \"rk4\" or \"dopri5\""),
+            ))
+        }
+    };
     let m = Mounting {
         nominal_radius: dict_item(mounting, "nominal_radius", "mounting")?,
         flange_back: dict_item(mounting, "flange_back", "mounting")?,
@@ -304,7 +333,15 @@ fn car_simulate<'py>(
                 quotient: quotient_limit,
                 ..SafetyLimits::default()
             };
-            let h = run_car(&mut model, &mut x, duration, dt, output_every, limits)?;
+            let h = run_car(
+                &mut model,
+                &mut x,
+                duration,
+                dt,
+                output_every,
+                integration,
+                limits,
+            )?;
             Ok((h, model.dof()))
         })
         .map_err(|e| vehicle_error(py, e))?;
@@ -316,6 +353,18 @@ fn car_simulate<'py>(
     let contacts =
         PyArray1::from_vec(py, h.contacts).reshape([n, h.n_wheels, 2, CONTACT_FIELDS.len()])?;
     out.set_item("contacts", contacts)?;
+    let stats = PyDict::new(py);
+    for (k, name) in GEAR_STATISTICS.iter().enumerate() {
+        let col: Vec<f64> = (0..h.n_drives)
+            .map(|d| h.gear_statistics[d * GEAR_STATISTICS.len() + k])
+            .collect();
+        stats.set_item(name, PyArray1::from_vec(py, col))?;
+    }
+    out.set_item("gear_statistics", stats)?;
+    out.set_item(
+        "gear",
+        PyArray1::from_vec(py, h.gear).reshape([n, h.n_drives, GEAR_FIELDS.len()])?,
+    )?;
     out.set_item(
         "coordinates",
         PyArray1::from_vec(py, h.coordinates).reshape([n, dof])?,

@@ -7,7 +7,8 @@
 //! assumptions where they are set.
 
 use crate::car::{
-    Body, BodyKind, CarSpec, DamperCurve, Element, Point, StopCurve, TrackFlexibility, GRAVITY,
+    Body, BodyKind, CarSpec, DamperCurve, DriveSpec, Element, Point, StopCurve, TrackFlexibility,
+    Traction, GRAVITY,
 };
 
 /// Carbody mass (kg), reference data.
@@ -56,6 +57,43 @@ const H_TRACTION_ROD: f64 = 0.50;
 
 /// Builds the CRH380A-type unpowered car: 15 bodies, 50 degrees of freedom.
 pub fn unpowered_crh380a() -> CarSpec {
+    build(false)
+}
+
+/// Builds the CRH380A-type motor car: the unpowered car's 15 bodies plus, per axle, the
+/// traction motor housing (6 DOF, hung on the frame), its rotor and the pinion (1 each,
+/// spin) and the gearbox housing (1, rotation about the axle, linked to the frame): 31
+/// bodies, 86 degrees of freedom. The transmission is the drive-train preset's
+/// ([`crate::drivetrain::DrivetrainParams::crh380a`]).
+pub fn motor_crh380a() -> CarSpec {
+    build(true)
+}
+
+/// Traction motor housing mass (kg): CSR's TQ-600 (Railway Gazette), and inertias
+/// (kg m²), assumption for a 0.6 m x 0.7 m cylinder of that mass.
+const MOTOR_MASS: f64 = 635.0;
+const MOTOR_INERTIA: [f64; 3] = [25.0, 15.0, 25.0];
+/// Motor position: 0.6 m from the axle towards the bogie centre, at 0.45 m height
+/// (assumption: a frame-hung motor beside its gearbox).
+const MOTOR_OFFSET: f64 = 0.6;
+const H_MOTOR: f64 = 0.45;
+/// Motor mounts on the frame, combined (assumption: rubber mounts): 20 MN/m per axis,
+/// 2e4 N s/m, 2 MN m/rad per rotation.
+const MOTOR_MOUNT_K: f64 = 20e6;
+const MOTOR_MOUNT_C: f64 = 2e4;
+const MOTOR_MOUNT_K_ROT: f64 = 2e6;
+/// Gearbox housing: lateral place on the axle and its link to the frame, 0.6 m from the
+/// axle: 5e6 N/m and 5.6e3 N s/m give the drive-train preset's 1.8e6 N m/rad and
+/// 2e3 N m s/rad about the axle (assumptions, see `DrivetrainParams::crh380a`).
+const GEARBOX_LATERAL: f64 = 0.45;
+const GEARBOX_LINK_ARM: f64 = 0.6;
+const GEARBOX_LINK_K: f64 = 5e6;
+const GEARBOX_LINK_C: f64 = 5.6e3;
+/// Running resistance of the motor car at 300 km/h (N): the paper's 3.3 kN mean
+/// longitudinal creep force on each of its 8 wheels.
+const MOTOR_CAR_RESISTANCE_300: f64 = 8.0 * 3.3e3;
+
+fn build(motor: bool) -> CarSpec {
     let mut bodies = vec![Body {
         name: "carbody".into(),
         kind: BodyKind::Rigid,
@@ -111,6 +149,8 @@ pub fn unpowered_crh380a() -> CarSpec {
 
     let w_carbody = CARBODY_MASS * GRAVITY;
     let w_frame = FRAME_MASS * GRAVITY;
+    // Two frame-hung motors per bogie add their weight to the frame's.
+    let w_motor = if motor { MOTOR_MASS * GRAVITY } else { 0.0 };
     let mut elements = Vec::new();
     let pt = |body: usize, offset: [f64; 3]| Point { body, offset };
     for (i, &xb) in bogie_x.iter().enumerate() {
@@ -212,7 +252,7 @@ pub fn unpowered_crh380a() -> CarSpec {
                 k: [0.0, 0.0, PRIMARY_KZ],
                 c: [0.0; 3],
                 // Static: the frame's share and an eighth of the carbody's weight.
-                preload: [0.0, 0.0, -(w_carbody / 8.0 + w_frame / 4.0)],
+                preload: [0.0, 0.0, -(w_carbody / 8.0 + w_frame / 4.0 + w_motor / 2.0)],
                 k_rot: [0.0; 3],
             });
             elements.push(Element::SeriesDamper {
@@ -239,15 +279,155 @@ pub fn unpowered_crh380a() -> CarSpec {
             });
         }
     }
+    let traction = if motor {
+        Some(add_drives(&mut bodies, &mut elements, &axle_x))
+    } else {
+        None
+    };
     CarSpec {
-        name: "CRH380A-type unpowered car".into(),
+        name: if motor {
+            "CRH380A-type motor car".into()
+        } else {
+            "CRH380A-type unpowered car".into()
+        },
         bodies,
         elements,
-        // Assumption: a stiff draw gear, 5e6 N/m and 1e5 N s/m, pulls the car at the
-        // set speed.
-        coupler: Some((5e6, 1e5)),
+        // Assumption: a stiff draw gear, 5e6 N/m and 1e5 N s/m, pulls the unpowered car
+        // at the set speed; the motor car is held there by its own traction.
+        coupler: if motor { None } else { Some((5e6, 1e5)) },
         wheel_radius: 0.43,
         track: ballastless_track(),
+        traction,
+    }
+}
+
+/// Adds the motor housings, rotors, pinions and gearbox housings with their mounts and
+/// links; returns the traction.
+fn add_drives(
+    bodies: &mut Vec<Body>,
+    elements: &mut Vec<Element>,
+    axle_x: &[(f64, f64)],
+) -> Traction {
+    // The transmission of the drive-train preset, whose sources it states.
+    let dt = match crate::drivetrain::DrivetrainParams::crh380a() {
+        Ok(p) => p,
+        Err(_) => unreachable!("the drive-train preset is valid"),
+    };
+    let ratio = dt.gear.ratio();
+    let mut drives = Vec::new();
+    for (w, &(xb, xa)) in axle_x.iter().enumerate() {
+        let wheelset = 3 + w;
+        let frame = if xb > 0.0 { 1 } else { 2 };
+        let towards_centre = -(xa - xb).signum();
+        // The gear wheel adds to the wheelset's spin inertia (drive-train preset).
+        bodies[wheelset].inertia[1] = dt.wheelset_inertia;
+        let motor_housing = bodies.len();
+        bodies.push(Body {
+            name: format!("motor housing {}", w + 1),
+            kind: BodyKind::Rigid,
+            mass: MOTOR_MASS,
+            inertia: MOTOR_INERTIA,
+            longitudinal: xa + towards_centre * MOTOR_OFFSET,
+            height: H_MOTOR,
+        });
+        let rotor = bodies.len();
+        bodies.push(Body {
+            name: format!("motor rotor {}", w + 1),
+            kind: BodyKind::Spin { ratio },
+            mass: 0.0,
+            inertia: [dt.motor.rotor_inertia(); 3],
+            longitudinal: xa + towards_centre * MOTOR_OFFSET,
+            height: H_MOTOR,
+        });
+        let pinion = bodies.len();
+        bodies.push(Body {
+            name: format!("pinion {}", w + 1),
+            kind: BodyKind::Spin { ratio },
+            mass: 0.0,
+            inertia: [dt.pinion_inertia; 3],
+            longitudinal: xa,
+            height: H_AXLE,
+        });
+        let gearbox = bodies.len();
+        bodies.push(Body {
+            name: format!("gearbox housing {}", w + 1),
+            kind: BodyKind::AxleBox {
+                wheelset,
+                lateral: GEARBOX_LATERAL,
+            },
+            mass: 0.0,
+            inertia: [dt.housing_inertia; 3],
+            longitudinal: xa,
+            height: H_AXLE,
+        });
+        let rel_motor = xa + towards_centre * MOTOR_OFFSET - xb;
+        elements.push(Element::Bushing {
+            name: format!("motor mount {}", w + 1),
+            a: Point {
+                body: frame,
+                offset: [rel_motor, 0.0, H_MOTOR - H_FRAME],
+            },
+            b: Point {
+                body: motor_housing,
+                offset: [0.0; 3],
+            },
+            k: [MOTOR_MOUNT_K; 3],
+            c: [MOTOR_MOUNT_C; 3],
+            preload: [0.0, 0.0, -MOTOR_MASS * GRAVITY],
+            k_rot: [MOTOR_MOUNT_K_ROT; 3],
+        });
+        let arm = towards_centre * GEARBOX_LINK_ARM;
+        elements.push(Element::Bushing {
+            name: format!("gearbox link {}", w + 1),
+            a: Point {
+                body: gearbox,
+                offset: [arm, 0.0, 0.0],
+            },
+            b: Point {
+                body: frame,
+                offset: [xa - xb + arm, GEARBOX_LATERAL, H_AXLE - H_FRAME],
+            },
+            k: [0.0, 0.0, GEARBOX_LINK_K],
+            c: [0.0, 0.0, GEARBOX_LINK_C],
+            preload: [0.0; 3],
+            k_rot: [0.0; 3],
+        });
+        let me = match railwear_gear::MeshParams::equivalent_mass(
+            &dt.gear,
+            dt.pinion_inertia,
+            dt.wheelset_inertia,
+        ) {
+            Ok(m) => m,
+            Err(_) => unreachable!("preset inertias are positive"),
+        };
+        let mesh = match railwear_gear::MeshParams::new(
+            &dt.gear,
+            dt.backlash_half_gap,
+            dt.mesh_damping_ratio,
+            me,
+            dt.tooth_friction,
+        ) {
+            Ok(m) => m,
+            Err(_) => unreachable!("preset mesh parameters are valid"),
+        };
+        drives.push(DriveSpec {
+            wheelset,
+            rotor,
+            pinion,
+            gearbox,
+            motor_housing,
+            mesh,
+            coupling: dt.coupling,
+            motor: dt.motor,
+        });
+    }
+    let r = MOTOR_CAR_RESISTANCE_300;
+    let v = 300.0 / 3.6;
+    Traction {
+        drives,
+        controller: dt.controller,
+        // The drive-train preset's split: 10 % constant, 15 % linear, 75 % quadratic.
+        resistance: [0.10 * r, 0.15 * r / v, 0.75 * r / (v * v)],
     }
 }
 

@@ -10,6 +10,45 @@ pub const CONTACT_FIELDS: [&str; 15] = [
     "track_fx", "track_fy", "track_fz",
 ];
 
+/// Quantities recorded per drive (motor car) at every output sample.
+pub const GEAR_FIELDS: [&str; 7] = [
+    "mesh_force",
+    "dte",
+    "stress_nominal",
+    "stress_hertz",
+    "contact_state",
+    "motor_torque",
+    "coupling_torque",
+];
+
+/// An unstable integration, with the position on the track in its message.
+fn located(e: VehicleError, model: &CarModel) -> VehicleError {
+    match e {
+        VehicleError::Unstable { t, index } => VehicleError::Model {
+            t,
+            message: format!(
+                "integration unstable: state {index} not finite at s = {:.1} m (reduce dt)",
+                model.position(t)
+            ),
+        },
+        other => other,
+    }
+}
+
+/// Names of the per-drive gear statistics in [`CarHistory::gear_statistics`].
+pub const GEAR_STATISTICS: [&str; 10] = [
+    "mesh_force_mean",
+    "mesh_force_std",
+    "mesh_force_max",
+    "dte_mean",
+    "dte_std",
+    "stress_hertz_mean",
+    "stress_hertz_std",
+    "stress_hertz_max",
+    "stress_nominal_mean",
+    "stress_nominal_std",
+];
+
 /// Limits checked on the recorded samples.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SafetyLimits {
@@ -49,6 +88,14 @@ pub struct CarHistory {
     pub contacts: Vec<f64>,
     /// Generalised positions of every sample (sample-major).
     pub coordinates: Vec<f64>,
+    /// Gear fields, sample-major: [sample][drive][field], fields as [`GEAR_FIELDS`].
+    pub gear: Vec<f64>,
+    /// Drives (0 for the unpowered car).
+    pub n_drives: usize,
+    /// Gear statistics over every drive step per drive: mean, std and max of the mesh
+    /// force; mean and std of the DTE; mean, std and max of the Hertzian contact stress;
+    /// mean and std of the nominal stress ([`GEAR_STATISTICS`]).
+    pub gear_statistics: Vec<f64>,
     /// Wheels (2 per wheelset).
     pub n_wheels: usize,
     /// Degrees of freedom.
@@ -66,12 +113,37 @@ fn fields(c: &ContactState) -> [f64; 15] {
 /// every `output_every` steps (and the initial state). Stops with an error naming time and
 /// position on a non-finite state, a derailed wheelset, a wheel off the rail (lift-off)
 /// or a derailment quotient beyond `limits`.
+///
+/// How a car run is integrated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integration {
+    /// Fixed-step RK4 of the run's `dt`. With drives (motor car) and `drive_substeps` > 1
+    /// the integration is multi-rate: in each step the rotors and pinions are first
+    /// advanced in `drive_substeps` steps (resolving the gear mesh), the wheelsets' spin
+    /// and the gearbox housings moving linearly meanwhile; then the rest of the car takes
+    /// the step with the meshes' mean torques. With `drive_substeps` <= 1 everything
+    /// takes the step together.
+    Rk4 {
+        /// Drive steps per car step.
+        drive_substeps: usize,
+    },
+    /// Adaptive Dormand–Prince 5(4) for everything (single-rate), outputs from its dense
+    /// output; gear statistics then come from the output samples.
+    Adaptive(crate::AdaptiveOptions),
+}
+
+/// Integrates `model` (see [`Integration`]) from state `x` for `duration` (s), recording
+/// every `output_every` steps of `dt` (and the initial state). Stops with an error naming
+/// time and position on a non-finite state, a derailed wheelset, a wheel off the rail
+/// (lift-off) or a derailment quotient beyond `limits`.
+#[allow(clippy::too_many_arguments)]
 pub fn run_car(
     model: &mut CarModel,
     x: &mut [f64],
     duration: f64,
     dt: f64,
     output_every: usize,
+    integration: Integration,
     limits: SafetyLimits,
 ) -> Result<CarHistory, VehicleError> {
     let n_steps = crate::fixed_steps(duration, dt, output_every)?;
@@ -79,18 +151,21 @@ pub fn run_car(
     let n_wheels = 2 * model.wheelsets().len();
     let n_dof = model.dof();
     let n_out = n_steps / output_every + 1;
+    let n_drives = model.gear().len();
     let mut h = CarHistory {
         n_wheels,
         n_dof,
+        n_drives,
         ..Default::default()
     };
+    h.gear.reserve(n_out * n_drives * GEAR_FIELDS.len());
     h.time.reserve(n_out);
     h.position.reserve(n_out);
     h.contacts
         .reserve(n_out * n_wheels * 2 * CONTACT_FIELDS.len());
     h.coordinates.reserve(n_out * n_dof);
-    let mut rk = Rk4::new(dim)?;
     let mut scratch = vec![0.0; dim];
+    let adaptive = matches!(integration, Integration::Adaptive(_));
     // Sliding Y/Q means per wheel over the samples of one window.
     let ds_sample = model.speed() * dt * output_every as f64;
     let window = ((limits.quotient_window / ds_sample).round() as usize).max(1);
@@ -99,7 +174,11 @@ pub fn run_car(
     // Position where each wheel lost contact, if it is off the rail.
     let mut off_since: Vec<Option<f64>> = vec![None; n_wheels];
     let mut record = |model: &mut CarModel, t: f64, x: &[f64]| -> Result<(), VehicleError> {
-        // Contacts at exactly this state.
+        // Contacts (and meshes) at exactly this state.
+        model.coupled();
+        if adaptive {
+            model.sample_gear_at(t);
+        }
         model.rhs(t, x, &mut scratch)?;
         let s = model.position(t);
         h.time.push(t);
@@ -147,25 +226,63 @@ pub fn run_car(
                 h.contacts.extend_from_slice(&fields(k));
             }
         }
+        for g in model.gear() {
+            h.gear.extend_from_slice(&[
+                g.mesh_force,
+                g.dte,
+                g.stress_nominal,
+                g.stress_hertz,
+                g.contact_state,
+                g.motor_torque,
+                g.coupling_torque,
+            ]);
+        }
         h.coordinates.extend_from_slice(&x[..n_dof]);
         Ok(())
     };
-    record(model, 0.0, x)?;
-    for i in 0..n_steps {
-        let t = i as f64 * dt;
-        rk.step(model, t, x, dt).map_err(|e| match e {
-            VehicleError::Unstable { t, index } => VehicleError::Model {
-                t,
-                message: format!(
-                    "integration unstable: state {index} not finite at s = {:.1} m (reduce dt)",
-                    model.position(t)
-                ),
-            },
-            other => other,
-        })?;
-        if (i + 1) % output_every == 0 {
-            record(model, (i + 1) as f64 * dt, x)?;
+    let stats_from = match integration {
+        Integration::Adaptive(opts) => {
+            // The integrator holds the model; the outputs are evaluated on a copy.
+            let mut probe = model.clone();
+            let mut dp = crate::DormandPrince::new(dim, opts)?;
+            crate::Integrator::integrate_to(
+                &mut dp,
+                model,
+                0.0,
+                x,
+                duration,
+                dt * output_every as f64,
+                |t, xs| record(&mut probe, t, xs),
+            )
+            .map_err(|e| located(e, model))?;
+            Some(probe)
         }
+        Integration::Rk4 { drive_substeps } => {
+            let mut rk = Rk4::new(dim)?;
+            record(model, 0.0, x)?;
+            let multirate = drive_substeps > 1 && model.has_drives();
+            for i in 0..n_steps {
+                let t = i as f64 * dt;
+                if multirate {
+                    model.advance_drives(t, x, dt, drive_substeps);
+                } else {
+                    model.sample_gear_at(t);
+                }
+                rk.step(model, t, x, dt).map_err(|e| located(e, model))?;
+                if (i + 1) % output_every == 0 {
+                    record(model, (i + 1) as f64 * dt, x)?;
+                }
+            }
+            None
+        }
+    };
+    let stats_model = stats_from.as_ref().unwrap_or(model);
+    for g in stats_model.gear_stats() {
+        let sd = g.std();
+        h.gear_statistics.extend_from_slice(&[
+            g.mean[0], sd[0], g.max[0], g.mean[1], sd[1], g.mean[2], sd[2], g.max[1], g.mean[3],
+            sd[3],
+        ]);
     }
     Ok(h)
 }
