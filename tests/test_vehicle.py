@@ -192,3 +192,25 @@ def test_adaptive_integrator_agrees_with_rk4():
     np.testing.assert_allclose(b.wheelset_lateral(), a.wheelset_lateral(), atol=2e-4)
     with pytest.raises(InvalidArgumentError):
         vehicle.simulate(CAR, length=10.0, integrator="euler")
+
+
+@pytest.mark.parametrize("kind", ["unpowered", "motor"])
+def test_tightest_paper_curve_with_irregularities(kind):
+    # R 3000 m, 150 mm cant at 300 km/h (1.3 m/s2 unbalanced): flange-side two-point
+    # contact on the outer wheels, the run completes and the outer rail carries the load.
+    case = next(c for c in track.paper_cases() if c.name == "R3000")
+    irr = track.generate_irregularities(track.german_high_speed("low"), 2000.0, seed=2)
+    car = vehicle.Car.preset(kind)
+    r = vehicle.simulate(car, case.shortened(600.0), irregularities=irr, output_rate=200)
+    curve = r.position > case.shortened(600.0).length - 150.0
+    q = r.track_fz.sum(axis=2)[curve].mean(axis=0)
+    outer = 1 if case.direction > 0 else 0  # right wheels are outer in a left curve
+    assert q[outer::2].mean() > q[1 - outer :: 2].mean()
+    assert np.all(np.isfinite(r.normal))
+
+
+def test_flange_climbing_stops_the_run_naming_time_and_place():
+    v = 800 / 3.6
+    with pytest.raises(SimulationError, match="derailment quotient") as info:
+        vehicle.simulate(CAR, length=v * 2.0, speed=v, initial_lateral=0.007, output_rate=200)
+    assert "s = " in str(info.value) and info.value.time > 0

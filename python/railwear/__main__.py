@@ -6,7 +6,9 @@ a PNG of the creep-force curves; then the contact geometry of S1002 wheels on 60
 at 1:40 (the defaults while no CHN60/LMA definition is available) with its equivalent
 conicity and a PNG of the contact table; then the motor car's drive train at 300 km/h
 (traction motor, coupling, helical gear mesh, wheelset on the rail) with the gear
-indices and a PNG of its response. Later stages replace it with the wear cycle.
+indices and a PNG of its response; then the motor and the unpowered car on the paper's
+R 7000 m case with irregularities, their creep forces and the motor car's gear indices,
+and a PNG along the track. Later stages replace it with the wear cycle.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railwear import contact, gear, geometry, plots, profiles
+from railwear import contact, gear, geometry, plots, profiles, track, vehicle
 from railwear.errors import RailwearError
 from railwear.materials import DRY_FRICTION, STEEL_POISSON, STEEL_SHEAR_MODULUS
 
@@ -38,6 +40,7 @@ def main(argv: list[str] | None = None) -> int:
         _contact_demo(args.out)
         _geometry_demo(args.out)
         _drivetrain_demo(args.out)
+        _vehicle_demo(args.out)
         return 0
     except RailwearError as exc:
         print(f"railwear: error: {exc}")
@@ -165,6 +168,39 @@ def _drivetrain_demo(out: Path) -> None:
         out / "drivetrain_response.png",
         title="Motor-car drive train at 300 km/h (tangent, no irregularities)",
     )
+    print(f"  wrote {png}")
+
+
+def _vehicle_demo(out: Path) -> None:
+    case = track.paper_cases()[1].shortened(900.0)
+    irr = track.generate_irregularities(track.german_high_speed("low"), 2000.0, seed=1)
+    print(
+        f"cars on {case.name}, {case.superelevation * 1e3:.0f} mm cant, "
+        "at 300 km/h, German low-interference irregularities:"
+    )
+    runs = {}
+    for kind in ("motor", "unpowered"):
+        car = vehicle.Car.preset(kind)
+        r = vehicle.simulate(car, case, irregularities=irr)
+        late = r.position > case.length - 300.0
+        fx = r.fx[late][:, :, 0].mean()
+        q = r.track_fz.sum(axis=2)
+        line = (
+            f"  {kind} car ({car.dof} DOF): mean creep force per wheel {fx / 1e3:.2f} kN, "
+            f"|creepage| {abs(r.xi[late][:, :, 0]).mean():.1e}, wheel-load std "
+            f"{q[late].std(axis=0).mean() / 1e3:.1f} kN"
+        )
+        if r.gear_statistics["mesh_force_std"].size:
+            g = r.gear_statistics
+            line += (
+                f"; gear: mesh force std {g['mesh_force_std'].mean() / 1e3:.2f} kN, DTE std "
+                f"{g['dte_std'].mean() * 1e6:.2f} um, max contact stress "
+                f"{g['stress_hertz_max'].max() / 1e6:.0f} MPa"
+            )
+        print(line)
+        outer = 1 if case.direction > 0 else 0
+        runs[kind] = (r.position, r.wheelset_lateral()[:, 0], q[:, outer], r.fx[:, outer, 0])
+    png = plots.vehicle_runs(runs, out / "vehicle_runs.png", title=f"{case.name}, 300 km/h")
     print(f"  wrote {png}")
 
 

@@ -163,6 +163,56 @@ def drivetrain_response(
     return _save(fig, path)
 
 
+def vehicle_runs(
+    runs: dict[
+        str,
+        tuple[
+            npt.NDArray[np.float64],
+            npt.NDArray[np.float64],
+            npt.NDArray[np.float64],
+            npt.NDArray[np.float64],
+        ],
+    ],
+    path: Path,
+    *,
+    title: str,
+) -> Path:
+    """Plot car runs along the track.
+
+    The leading wheelset's lateral displacement, and the leading outer wheel's vertical
+    load and longitudinal creep force.
+
+    Parameters
+    ----------
+    runs
+        Per label: (position m, lateral displacement m, wheel load N, creep force N).
+    path
+        PNG file to write.
+    title
+        Plot title.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    """
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), dpi=120, sharex=True)
+    for label, (s, y, q, fx) in runs.items():
+        axes[0].plot(s, y * 1e3, label=label, lw=0.8)
+        axes[1].plot(s, q / 1e3, label=label, lw=0.6)
+        axes[2].plot(s, fx / 1e3, label=label, lw=0.6)
+    axes[0].set_ylabel("wheelset 1 lateral (mm)")
+    axes[1].set_ylabel("wheel load (kN)")
+    axes[2].set_ylabel("longitudinal creep force (kN)")
+    axes[2].set_xlabel("position of the car centre (m)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8, loc="upper right")
+    axes[0].set_title(title)
+    return _save(fig, path)
+
+
 def _save(fig: plt.Figure, path: Path) -> Path:
     """Lay out, write the PNG (creating its folder) and close the figure."""
     fig.tight_layout()

@@ -1,0 +1,32 @@
+"""pytest-benchmark of the cars from Python: real-time factors at 300 km/h with irregularities."""
+
+import pytest
+
+from railwear import track, vehicle
+
+
+@pytest.fixture(scope="module")
+def irregularities():
+    return track.generate_irregularities(track.german_high_speed("low"), 2000.0, seed=1)
+
+
+@pytest.fixture(scope="module")
+def curve():
+    return track.TrackCase(
+        "R7000", radius=7000.0, superelevation=0.15, transition_length=540.0, curve_length=300.0
+    )
+
+
+def test_unpowered_car_curve_with_irregularities(benchmark, irregularities, curve):
+    # 840 m, 10.1 s of running: real-time factor = 10.1 s over the measured time.
+    car = vehicle.Car.preset("unpowered")
+    vehicle.simulate(car, length=10.0)  # build the process-wide creep table first
+    r = benchmark(vehicle.simulate, car, curve, irregularities=irregularities)
+    assert r.time[-1] > 10.0
+
+
+def test_motor_car_tangent_with_irregularities(benchmark, irregularities):
+    # 300 m, 3.6 s of running, drives resolved at 2e-5 s.
+    car = vehicle.Car.preset("motor")
+    r = benchmark(vehicle.simulate, car, length=300.0, irregularities=irregularities)
+    assert r.time[-1] > 3.5
