@@ -40,7 +40,11 @@ fn model(motor: bool) -> Option<(CarModel, Vec<f64>)> {
     let table = ContactTable::build((&wy, &wz), (&ry, &rz), mounting, 0.014, 5e-5, poisson).ok()?;
     let n = 20_001;
     let s: Vec<f64> = (0..n).map(|i| i as f64 * 0.05).collect();
-    let wave = |a: f64| s.iter().map(|&x| a * (x * std::f64::consts::PI).sin()).collect();
+    let wave = |a: f64| {
+        s.iter()
+            .map(|&x| a * (x * std::f64::consts::PI).sin())
+            .collect()
+    };
     let track = Track::new(
         -100.0,
         2000.0,
@@ -76,7 +80,9 @@ fn bench_cars(c: &mut Criterion) {
     c.bench_function("unpowered_car_rhs", |b| {
         b.iter(|| car.rhs(black_box(0.1), &x, &mut dxdt))
     });
-    let Ok(mut rk) = Rk4::new(x.len()) else { return };
+    let Ok(mut rk) = Rk4::new(x.len()) else {
+        return;
+    };
     let dt = 4e-4;
     let mut t = 0.0;
     c.bench_function("unpowered_car_rk4_step_4e-4", |b| {
@@ -87,8 +93,12 @@ fn bench_cars(c: &mut Criterion) {
             t += dt;
         })
     });
-    let Some((mut motor, mut xm)) = model(true) else { return };
-    let Ok(mut rkm) = Rk4::new(xm.len()) else { return };
+    let Some((mut motor, mut xm)) = model(true) else {
+        return;
+    };
+    let Ok(mut rkm) = Rk4::new(xm.len()) else {
+        return;
+    };
     let mut tm = 0.0;
     c.bench_function("motor_car_multirate_step_4e-4", |b| {
         b.iter(|| {
