@@ -520,3 +520,38 @@ def test_csv_states_and_applies_orientation(tmp_path):
     with pytest.raises(ProfileError, match="y_positive must be one of") as err:
         profiles.read(path)
     assert err.value.line == 4
+
+
+def test_worn_profile_moves_points_along_the_normal():
+    w = profiles.load("S1002")
+    s = w.arc_length
+    depth = np.full_like(s, 2e-4)
+    worn = w.worn(s, depth)
+    # Uniform wear: every point moves 0.2 mm along the inward normal.
+    slope = np.asarray(w.slope(w.y))
+    dist = np.hypot(worn.y - w.y, worn.z - w.z)
+    np.testing.assert_allclose(dist, 2e-4, rtol=1e-12)
+    np.testing.assert_allclose((worn.z - w.z) * np.sqrt(1 + slope**2), -2e-4, rtol=1e-9)
+    # No wear outside the given range, none for zero depth.
+    same = w.worn(s, np.zeros_like(s))
+    np.testing.assert_array_equal(same.z, w.z)
+    with pytest.raises(InvalidArgumentError):
+        w.worn(s, -depth)
+
+
+def test_flange_dimensions_of_new_and_worn_s1002():
+    w = profiles.load("S1002")
+    sh, sd, qr = w.flange_dimensions()
+    # EN 13715 S1002 new: Sh 28 mm, Sd 32.5 mm.
+    assert sh == pytest.approx(0.028, abs=1e-6)
+    assert sd == pytest.approx(0.0325, abs=1e-4)
+    assert 0.0095 < qr < 0.012
+    # Tread wear of 1 mm at the taping line raises the flange height by 1 mm.
+    s = w.arc_length
+    tread = 1e-3 * np.exp(-(((w.y - 0.0) / 0.01) ** 2))
+    assert w.worn(s, tread).flange_dimensions()[0] == pytest.approx(sh + 1e-3, abs=2e-6)
+    # Flange-face wear thins the flange.
+    face = 1e-3 * np.exp(-(((w.y + 0.035) / 0.005) ** 2))
+    assert w.worn(s, face).flange_dimensions()[1] < sd - 5e-4
+    with pytest.raises(ProfileError):
+        profiles.load("60E1").flange_dimensions()

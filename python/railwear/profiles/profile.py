@@ -55,6 +55,14 @@ MIN_POINTS = 4
 #: cut-off wavelength.
 GAUSS_ALPHA = math.sqrt(math.log(2.0) / math.pi)
 
+#: EN 15313 flange measuring heights: Sd at 10 mm above the taping line, qR between it
+#: and 2 mm below the flange tip, m.
+FLANGE_SD_HEIGHT = 0.010
+FLANGE_QR_DEPTH = 0.002
+#: Lateral position of the flange back in wheel coordinates, m (S1002's, EN 13715: 70 mm
+#: from the taping line).
+FLANGE_BACK = -0.070
+
 # Points outside the profile by less than this (m) count as on its end (rounding).
 _EDGE_TOLERANCE = 1e-9
 
@@ -531,6 +539,98 @@ class Profile:
         return Profile(
             filt(ys), filt(zs), self.kind, self.name, _append(self.source, note), self.y_towards
         )
+
+    def worn(self, s: ArrayLike, depth: ArrayLike) -> Profile:
+        """Return the profile with material removed along its normal.
+
+        Each point moves into the material (for a wheel: towards the axle, for a rail:
+        into the head) along the profile's normal by the depth at its arc length, linearly
+        interpolated from ``(s, depth)`` and zero outside that range.
+
+        Parameters
+        ----------
+        s
+            Arc lengths along the profile from its first point (as :attr:`arc_length`), m,
+            increasing.
+        depth
+            Depth removed there, m, >= 0.
+
+        Raises
+        ------
+        ProfileError
+            If the worn points fold over (the lateral coordinate no longer increases),
+            naming the point.
+        InvalidArgumentError
+            For non-finite, negative or mismatched arrays.
+
+        """
+        sa = finite_array("s", s)
+        d = finite_array("depth", depth)
+        if sa.shape != d.shape or sa.ndim != 1 or sa.size < 2:
+            raise InvalidArgumentError(
+                "`s` and `depth` must be 1-D arrays of equal length (>= 2)", argument="depth"
+            )
+        if np.any(np.diff(sa) <= 0):
+            raise InvalidArgumentError("`s` must be increasing", argument="s")
+        if np.any(d < 0):
+            i = int(np.argmax(d < 0))
+            raise InvalidArgumentError(
+                f"`depth` must be >= 0, got {d[i]!r} at index {i}",
+                argument="depth",
+                index=i,
+                value=float(d[i]),
+            )
+        at = np.interp(self.arc_length, sa, d, left=0.0, right=0.0)
+        slope = np.asarray(self.slope(self.y), dtype=np.float64)
+        norm = np.sqrt(1.0 + slope * slope)
+        # The outward normal of z(y) is (-z', 1)/|.|: material lies below the curve.
+        y = self.y + at * slope / norm
+        z = self.z - at / norm
+        note = f"worn: up to {d.max() * 1e3:.4g} mm removed along the normal"
+        return Profile(y, z, self.kind, self.name, _append(self.source, note), self.y_towards)
+
+    def flange_dimensions(self) -> tuple[float, float, float]:
+        """Flange height Sh, flange thickness Sd and flange slope qR of a wheel (EN 15313).
+
+        In the profile's own coordinates (taping line at ``y = 0``, flange back at
+        ``y = -0.070`` for the built-ins): Sh is the flange tip's height above the taping
+        line (the tread there as it is, worn or not); Sd the distance from the flange back
+        to the flange face at 10 mm above the taping line; qR the lateral distance between
+        that point and the flange face 2 mm below the tip. New S1002: Sh 28 mm, Sd
+        32.5 mm, qR about 10.8 mm.
+
+        Returns
+        -------
+        tuple of float
+            (Sh, Sd, qR), m.
+
+        Raises
+        ------
+        ProfileError
+            If the profile is not a wheel in the field-positive orientation, or has no
+            flange face reaching 10 mm.
+
+        """
+        if self.kind != "wheel" or self.y_towards != "field":
+            raise ProfileError("flange dimensions need a wheel profile, y towards the field")
+        tip = int(np.argmax(self.z))
+        # Heights from the tread at the taping line as it is now (worn or not).
+        tread = float(self.z_at(0.0))
+        sh = float(self.z[tip]) - tread
+        y_face, z_face = self.y[tip:], self.z[tip:]
+        # The flange face falls monotonically from the tip towards the tread.
+
+        def face_at(height: float) -> float:
+            below = np.nonzero(z_face <= height)[0]
+            if below.size == 0 or below[0] == 0:
+                raise ProfileError(f"{self.name}: no flange face at {height * 1e3:.1f} mm")
+            i = int(below[0])
+            y0, y1, z0, z1 = y_face[i - 1], y_face[i], z_face[i - 1], z_face[i]
+            return float(y0 + (height - z0) * (y1 - y0) / (z1 - z0))
+
+        y_sd = face_at(tread + FLANGE_SD_HEIGHT)
+        y_qr = face_at(tread + sh - FLANGE_QR_DEPTH)
+        return sh, y_sd - FLANGE_BACK, y_sd - y_qr
 
     def mirrored(self) -> Profile:
         """Return the mirror image ``y -> -y`` (points reversed to keep ``y`` increasing).
