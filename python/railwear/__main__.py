@@ -32,10 +32,19 @@ WHEEL_LOAD = 14e3 * 9.81 / 2.0
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the contact demo; return the process exit code."""
+    """Run ``railwear [demo|cycle] ...``; return the process exit code."""
     parser = argparse.ArgumentParser(prog="railwear", description=__doc__)
     parser.add_argument("--out", type=Path, default=Path("railwear-out"), help="output folder")
+    sub = parser.add_subparsers(dest="command")
+    sub.add_parser("demo", help="the stage demos (the default)")
+    cyc = sub.add_parser("cycle", help="wear both cars over a re-profiling cycle")
+    cyc.add_argument("--preset", choices=["paper"], default="paper", help="cycle preset")
+    cyc.add_argument("--quick", action="store_true", help="three short steps (smoke test)")
+    cyc.add_argument("--workers", type=int, default=None, help="processes (default: cores)")
+    cyc.add_argument("--out", type=Path, default=Path("railwear-out"), dest="cycle_out")
     args = parser.parse_args(argv)
+    if args.command == "cycle":
+        return _cycle(args)
     try:
         _contact_demo(args.out)
         _geometry_demo(args.out)
@@ -169,6 +178,25 @@ def _drivetrain_demo(out: Path) -> None:
         title="Motor-car drive train at 300 km/h (tangent, no irregularities)",
     )
     print(f"  wrote {png}")
+
+
+def _cycle(args: argparse.Namespace) -> int:
+    from railwear import cycle, results
+
+    config = cycle.CycleConfig.quick() if args.quick else cycle.CycleConfig.paper()
+    out = args.cycle_out
+    try:
+        r = cycle.run_cycle(config, out, workers=args.workers)
+    except RailwearError as exc:
+        print(f"railwear: error: {exc}")
+        return 2
+    for png in plots.cycle_figures(r, out):
+        print(f"wrote {png}")
+    summary = results.summary_markdown(r)
+    (out / "summary.md").write_text(summary)
+    print(summary)
+    print(f"wrote {out / 'cycle.nc'} and {out / 'summary.md'}")
+    return 0
 
 
 def _vehicle_demo(out: Path) -> None:

@@ -124,3 +124,68 @@ def car_simulate(
     rtol: float,
     atol: float,
 ) -> dict[str, Any]: ...
+
+# Wear (crates/railwear-py/src/wear.rs)
+WHEEL_HARDNESS: float
+STEEL_DENSITY: float
+
+def wear_patch(
+    a: float,
+    b: float,
+    normal_force: float,
+    xi: float,
+    eta: float,
+    phi: float,
+    speed: float,
+    mu: float,
+    shear_modulus: float,
+    poisson: float,
+    nx: int,
+    ny: int,
+    traction_bound: str,
+    hardness: float,
+    law: str,
+    k: list[float] | tuple[float, float, float, float],
+    pressure_ratio: float,
+    v1: float,
+    v2: float,
+) -> tuple[_F, _F, float, float, float, float, float, float]: ...
+def wear_accumulate(
+    normal_force: _F,
+    a: _F,
+    b: _F,
+    xi: _F,
+    eta: _F,
+    phi: _F,
+    speed: _F,
+    position: _F,
+    radius: _F,
+    duration: _F,
+    lateral_sign: _F,
+    mu: float,
+    shear_modulus: float,
+    poisson: float,
+    nx: int,
+    ny: int,
+    traction_bound: str,
+    hardness: float,
+    law: str,
+    k: list[float] | tuple[float, float, float, float],
+    pressure_ratio: float,
+    v1: float,
+    v2: float,
+    s0: float,
+    ds: float,
+    n: int,
+) -> tuple[_F, dict[str, float | int]]: ...
+def wear_coefficient(
+    pressure: _F,
+    slip_velocity: _F,
+    hardness: float,
+    k: list[float] | tuple[float, float, float, float],
+    pressure_ratio: float,
+    v1: float,
+    v2: float,
+) -> _F: ...
+def usfd_wear_rate(t_gamma_per_area: _F) -> _F: ...
+def wear_map_preset(name: str) -> tuple[tuple[float, float, float, float], float, float, float]: ...

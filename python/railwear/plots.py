@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -11,7 +12,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
-__all__ = ["creep_force_curves"]
+if TYPE_CHECKING:
+    from railwear.cycle import CycleResult
+
+__all__ = [
+    "contact_geometry",
+    "creep_force_curves",
+    "cycle_figures",
+    "drivetrain_response",
+    "vehicle_runs",
+]
 
 
 def creep_force_curves(
@@ -211,6 +221,101 @@ def vehicle_runs(
         ax.legend(fontsize=8, loc="upper right")
     axes[0].set_title(title)
     return _save(fig, path)
+
+
+def cycle_figures(result: CycleResult, out: Path) -> list[Path]:
+    """Write the figures of a cycle in the manner of the paper's Figs. 5, 7, 8, 9 and 12.
+
+    Parameters
+    ----------
+    result
+        The cycle (:func:`railwear.cycle.run_cycle`).
+    out
+        Folder for the PNG files.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+
+    """
+    cfg = result.config
+    s_mm = result.grid * 1e3
+    paths = []
+    # Fig. 5: wear per metre of running on each case after the first step.
+    fig, axes = plt.subplots(len(cfg.cars), 1, figsize=(7, 3.2 * len(cfg.cars)), dpi=120)
+    for ax, car in zip(np.atleast_1d(axes), cfg.cars, strict=True):
+        st = result.steps[car]
+        if st and st[0].case_depth is not None:
+            for name, d in zip(result.cases, st[0].case_depth, strict=True):
+                ax.plot(s_mm, d * 1e9 * 1e3, label=name, lw=0.9)
+        ax.set_title(f"{car} car: wear per curve radius, first step")
+        ax.set_ylabel("depth (um per 1000 km)")
+        ax.set_xlabel("arc length along the wheel profile (mm)")
+        ax.legend(fontsize=7)
+        ax.grid(True, alpha=0.3)
+    paths.append(_save(fig, out / "wear_per_case.png"))
+    # Fig. 7: accumulated wear across the tread at marked mileages, per car.
+    fig, axes = plt.subplots(len(cfg.cars), 1, figsize=(7, 3.2 * len(cfg.cars)), dpi=120)
+    for ax, car in zip(np.atleast_1d(axes), cfg.cars, strict=True):
+        total = result.total_depth(car)
+        miles = np.array(result.mileage[car][1:])
+        marks = [m for m in (3e7, 6e7, 9e7, 15e7, 18e7, 21e7) if miles.size and m <= miles[-1]]
+        picks = sorted({int(np.argmin(np.abs(miles - m))) for m in marks}) or list(
+            range(len(miles))
+        )
+        for k in picks:
+            ax.plot(s_mm, total[k] * 1e3, label=f"{miles[k] / 1e6:.1f}e3 km")
+        ax.set_title(f"{car} car: wear depth across the tread")
+        ax.set_ylabel("depth (mm)")
+        ax.set_xlabel("arc length along the wheel profile (mm)")
+        ax.legend(fontsize=7)
+        ax.grid(True, alpha=0.3)
+    paths.append(_save(fig, out / "tread_wear.png"))
+    # Fig. 12: maximum depth against mileage.
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    for car in cfg.cars:
+        total = result.total_depth(car)
+        ax.plot(
+            np.array(result.mileage[car]) / 1e6,
+            np.concatenate([[0.0], total.max(axis=1) if total.size else []]) * 1e3,
+            "o-",
+            label=car,
+        )
+    ax.set_xlabel("mileage (1000 km)")
+    ax.set_ylabel("maximum wear depth (mm)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    paths.append(_save(fig, out / "max_depth.png"))
+    # Fig. 8: contact patch energy per case against mileage.
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    for car in cfg.cars:
+        st = result.steps[car]
+        if not st:
+            continue
+        e = np.array([x.energy for x in st])
+        for j, name in enumerate(result.cases):
+            ax.plot(np.array(result.mileage[car][1:]) / 1e6, e[:, j], label=f"{car} {name}")
+    ax.set_xlabel("mileage (1000 km)")
+    ax.set_ylabel("mean contact patch energy, leading wheelset (N)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=6, ncol=2)
+    paths.append(_save(fig, out / "contact_energy.png"))
+    # Fig. 9: gear indices against mileage (motor car).
+    st = result.steps.get("motor", [])
+    if st and st[0].gear:
+        fig, axes = plt.subplots(2, 2, figsize=(8, 6), dpi=120)
+        miles = np.array(result.mileage["motor"][1:]) / 1e6
+        scale = {"mesh_force_std": 1e-3, "dte_std": 1e6, "stress_std": 1e-6, "stress_max": 1e-6}
+        unit = {"mesh_force_std": "kN", "dte_std": "um", "stress_std": "MPa", "stress_max": "MPa"}
+        for ax, k in zip(axes.ravel(), scale, strict=True):
+            ax.plot(miles, [np.mean(x.gear[k]) * scale[k] for x in st], "o-")
+            ax.set_title(k.replace("_", " "), fontsize=9)
+            ax.set_ylabel(unit[k])
+            ax.set_xlabel("mileage (1000 km)")
+            ax.grid(True, alpha=0.3)
+        paths.append(_save(fig, out / "gear_indices.png"))
+    return paths
 
 
 def _save(fig: plt.Figure, path: Path) -> Path:

@@ -20,6 +20,7 @@ pub mod hertz;
 pub mod kalker;
 pub mod roots;
 pub mod spline;
+pub mod wear;
 
 pub use batch::{
     creep_table_batch, fastsim_batch, hertz_batch, hertz_shape_batch, kalker_batch, ContactBatch,
@@ -33,3 +34,7 @@ pub use fastsim::{
 pub use geometry::{ContactGeometry, ContactPoint, Mounting, WheelsetContact};
 pub use hertz::{hertz, Elastic, HertzContact, HertzShape};
 pub use kalker::{kalker_coefficients, KalkerCoefficients};
+pub use wear::{
+    patch_wear, wear_accumulate, JendelMap, PatchSample, PatchWear, ProfileGrid, WearAccumulation,
+    WearLaw, WearSamples, WearSettings,
+};

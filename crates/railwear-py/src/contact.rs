@@ -1,29 +1,17 @@
 //! Bindings of `railwear-contact`. Every function takes and returns numpy arrays in bulk.
 
-use crate::convert::slice;
-use crate::errors::{argument_error, contact_error};
+use crate::convert::{bound_from, slice};
+use crate::errors::contact_error;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use railwear_contact::{
     creep_table_batch, fastsim_batch, fastsim_fields, hertz_batch, hertz_shape_batch, kalker_batch,
     CellFields, ContactBatch, ContactError, CreepForces, CreepTable, Elastic, FastsimInput, Grid,
-    HertzContact, HertzShape, KalkerCoefficients, TractionBound,
+    HertzContact, HertzShape, KalkerCoefficients,
 };
 
 type Arr1<'py> = Bound<'py, PyArray1<f64>>;
-
-fn bound_from(py: Python<'_>, name: &str) -> PyResult<TractionBound> {
-    match name {
-        "parabolic" => Ok(TractionBound::Parabolic),
-        "elliptic" => Ok(TractionBound::Elliptic),
-        other => Err(argument_error(
-            py,
-            "traction_bound",
-            format!("traction_bound must be 'parabolic' or 'elliptic', not {other:?}"),
-        )),
-    }
-}
 
 fn grid_from(py: Python<'_>, nx: i64, ny: i64) -> PyResult<Grid> {
     let conv = |name: &'static str, n: i64| -> PyResult<usize> {

@@ -4,6 +4,7 @@ use crate::errors::argument_error;
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use railwear_contact::TractionBound;
 
 /// A contiguous float64 numpy array as a slice (the Python layer passes contiguous copies).
 pub fn slice<'a>(
@@ -31,5 +32,18 @@ pub fn dict_item<'py, T: FromPyObjectOwned<'py>>(
         None => Err(pyo3::exceptions::PyKeyError::new_err(format!(
             "{what} lacks `{key}`"
         ))),
+    }
+}
+
+/// The traction bound named `name` ("parabolic" or "elliptic").
+pub fn bound_from(py: Python<'_>, name: &str) -> PyResult<TractionBound> {
+    match name {
+        "parabolic" => Ok(TractionBound::Parabolic),
+        "elliptic" => Ok(TractionBound::Elliptic),
+        other => Err(argument_error(
+            py,
+            "traction_bound",
+            format!("traction_bound must be 'parabolic' or 'elliptic', not {other:?}"),
+        )),
     }
 }

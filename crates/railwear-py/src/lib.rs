@@ -8,6 +8,7 @@ mod errors;
 mod gear;
 mod geometry;
 mod vehicle;
+mod wear;
 
 use pyo3::prelude::*;
 
@@ -20,5 +21,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     geometry::register(m)?;
     gear::register(m)?;
     vehicle::register(m)?;
+    wear::register(m)?;
     Ok(())
 }

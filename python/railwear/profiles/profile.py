@@ -544,8 +544,9 @@ class Profile:
         """Return the profile with material removed along its normal.
 
         Each point moves into the material (for a wheel: towards the axle, for a rail:
-        into the head) along the profile's normal by the depth at its arc length, linearly
-        interpolated from ``(s, depth)`` and zero outside that range.
+        into the head) along the profile's normal by the depth at its arc length,
+        interpolated from ``(s, depth)`` by a cubic spline (C2, so that the worn profile
+        keeps a continuous curvature) and zero outside that range.
 
         Parameters
         ----------
@@ -580,7 +581,12 @@ class Profile:
                 index=i,
                 value=float(d[i]),
             )
-        at = np.interp(self.arc_length, sa, d, left=0.0, right=0.0)
+        # A C2 interpolant: linear interpolation would put a slope kink into the worn
+        # profile at every depth node, i.e. curvature spikes the contact geometry sees.
+        arc = self.arc_length
+        inside = (arc >= sa[0]) & (arc <= sa[-1])
+        at = np.zeros_like(arc)
+        at[inside] = np.maximum(CubicSpline(sa, d)(arc[inside]), 0.0)
         slope = np.asarray(self.slope(self.y), dtype=np.float64)
         norm = np.sqrt(1.0 + slope * slope)
         # The outward normal of z(y) is (-z', 1)/|.|: material lies below the curve.

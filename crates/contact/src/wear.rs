@@ -1,0 +1,1349 @@
+//! Wheel wear: the wear in one contact patch from FASTSIM's cell fields, and its
+//! accumulation on the wheel profile over many recorded contact samples.
+//!
+//! # The model (../shared/paper/METHOD.md, section Wear; ../shared/design/HARD-PARTS.md §3)
+//!
+//! - Archard (paper Eq. 1): V_w = K N D / H, with the dimensionless wear coefficient K from
+//!   Jendel's wear map ([`JendelMap`]). Locally (paper Eq. 2) the depth removed from the
+//!   material crossing a length dx of the patch is
+//!   `dz = K(p, |v_s|) p |v_s| dx / (H V) = K p |s| dx / H`, with `|v_s| = V |s|` the slip
+//!   velocity (m/s), `s` FASTSIM's dimensionless slip, `V` the rolling speed and
+//!   `p = 3N/(2πab) sqrt(1 - x²/a² - y²/b²)` the Hertz pressure (Eq. 2's pressure, used
+//!   whatever traction bound FASTSIM runs with). `|s| dx` is the slip displacement
+//!   FASTSIM's cell accumulates. Summing `dz` along a strip gives the depth removed from
+//!   the tread by one passage through the patch, at the strip's lateral position `y_j`.
+//! - USFD T-gamma ([`WearLaw::TGamma`], Lewis & Dwyer-Joyce 2004, Braghin et al. 2006):
+//!   the wear rate of the whole patch from its frictional power per unit area, distributed
+//!   over the strips by their frictional work (see [`usfd_wear_rate`]).
+//! - Contact patch energy (paper Eq. 4): `E = |Fx ξ| + |Fy η| + |Mz φ|`, N.
+//!
+//! # Units
+//! SI throughout (m, N, Pa, m/s, s); depths are in m per passage, volumes in m³. The one
+//! exception is the USFD function, tabulated in µg/(m mm²) against N/mm²: the conversions
+//! are spelled out where it is used.
+//!
+//! # Discretisation
+//! FASTSIM's grid ([`Grid`]): `ny` strips of width `dy = 2b/ny`, each with `nx` nodes at
+//! spacing `2 a_j / nx`, `a_j = a sqrt(1 - y_j²/b²)`. Each node carries the slip
+//! displacement of the interval before it (exact in FASTSIM); Eq. 2 is applied to that
+//! displacement with the Hertz pressure averaged over the part of the interval that slides
+//! (with a closed-form correction where the traction follows a steep bound; see
+//! `Quadrature`), and FASTSIM's recursion is continued from the last node to the trailing
+//! edge, where the remaining traction is released by slip. Sampling the pressure at the
+//! cell centres instead (the literal reading of Eq. 2 on the grid) converges slowly in
+//! partial slip: the slip zone hugs the trailing edge, where the pressure falls like a
+//! square root, and ξ = 1e-3 on the typical tread contact came out 26 % low on 20 x 20 and
+//! 11 % on 40 x 40; this scheme is within 0.5 % on both (constant K). The pressure is
+//! normalised so that it integrates to exactly `N` on the grid, as FASTSIM does with its
+//! traction bound: Archard's Eq. 1 holds to round-off for uniform sliding on every grid.
+//! The wear map itself is discontinuous in the slip velocity: where cells straddle its
+//! 0.2 and 0.7 m/s boundaries the depth keeps a grid dependence of a few per cent.
+
+use crate::error::{at_index, finite, poisson, positive, ContactError, Result};
+use crate::fastsim::{CreepForces, FastsimInput, Grid, Problem, TractionBound};
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+/// Pascals per Brinell hardness number: HB is a load in kgf per mm² of indentation, and
+/// 1 kgf/mm² = 9.80665 N / 1e-6 m² = 9.80665e6 Pa.
+pub const PA_PER_BRINELL: f64 = 9.80665e6;
+
+/// Default hardness of the wheel tread, Pa: 300 HB x 9.80665e6 Pa/HB = 2.94 GPa.
+///
+/// Assumption (the paper does not give H): wheel steels of the ER8/ER9 class (EN 13262)
+/// carry 245 to 300 HB at the tread; 300 HB is taken for a high-speed wheel. The Brinell
+/// number in kgf/mm² is used as the indentation hardness in Archard's law, the usual
+/// convention (H ≈ 3 x yield stress would give about half of it for ER8). Jendel's
+/// threshold `p > 0.8 H` uses the same H.
+pub const WHEEL_HARDNESS: f64 = 300.0 * PA_PER_BRINELL;
+
+/// Density of wheel steel, kg/m³ (../shared/reference/README.md, "Wear functions").
+pub const STEEL_DENSITY: f64 = 7850.0;
+
+/// Largest number of points of a profile grid ([`ProfileGrid`]).
+pub const MAX_PROFILE_GRID: usize = 1_000_000;
+
+/// Samples per task of [`wear_accumulate`]; fixed, so that the result does not depend on
+/// the number of threads.
+const CHUNK: usize = 512;
+
+/// Sub-intervals of the tail of each strip, from its last node to the trailing edge.
+const TAIL_STEPS: usize = 8;
+
+/// Jendel's wear map (paper Fig. 2; Jendel 2002): the dimensionless Archard wear
+/// coefficient in four regions of the plane of contact pressure p and slip velocity |v_s|.
+///
+/// | region | condition |
+/// |---|---|
+/// | K1 | p > `pressure_ratio` H (any slip velocity) |
+/// | K2 | p <= `pressure_ratio` H, \|v_s\| < `v1` |
+/// | K3 | p <= `pressure_ratio` H, `v1` <= \|v_s\| <= `v2` |
+/// | K4 | p <= `pressure_ratio` H, \|v_s\| > `v2` |
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JendelMap {
+    /// K1..K4, dimensionless.
+    pub k: [f64; 4],
+    /// Pressure threshold of region K1 as a fraction of the hardness (paper: 0.8).
+    pub pressure_ratio: f64,
+    /// Slip velocity from which region K3 applies, m/s (paper: 0.2).
+    pub v1: f64,
+    /// Slip velocity beyond which region K4 applies, m/s (paper: 0.7).
+    pub v2: f64,
+}
+
+impl JendelMap {
+    /// The paper's map: each region's median, K = 350, 5.5, 35, 5.5 x 1e-4
+    /// (../shared/paper/METHOD.md, table of the wear map), boundaries 0.8 H, 0.2 and
+    /// 0.7 m/s.
+    pub const fn paper() -> Self {
+        Self::with_k([350e-4, 5.5e-4, 35e-4, 5.5e-4])
+    }
+
+    /// Lower end of each region's range in the paper: 300, 1, 30, 1 x 1e-4.
+    pub const fn lower() -> Self {
+        Self::with_k([300e-4, 1e-4, 30e-4, 1e-4])
+    }
+
+    /// Upper end of each region's range in the paper: 400, 10, 40, 10 x 1e-4.
+    pub const fn upper() -> Self {
+        Self::with_k([400e-4, 10e-4, 40e-4, 10e-4])
+    }
+
+    /// One coefficient `k` in all four regions (plain Archard), the paper's boundaries.
+    pub const fn constant(k: f64) -> Self {
+        Self::with_k([k; 4])
+    }
+
+    /// The paper's region boundaries with the coefficients `k` (K1..K4).
+    pub const fn with_k(k: [f64; 4]) -> Self {
+        Self {
+            k,
+            pressure_ratio: 0.8,
+            v1: 0.2,
+            v2: 0.7,
+        }
+    }
+
+    /// Region (0 for K1 .. 3 for K4) of pressure `pressure` (Pa) and slip velocity
+    /// `slip_velocity` (m/s, its magnitude is used) for the hardness `hardness` (Pa).
+    #[inline]
+    pub fn region(&self, pressure: f64, slip_velocity: f64, hardness: f64) -> usize {
+        let v = slip_velocity.abs();
+        if pressure > self.pressure_ratio * hardness {
+            0
+        } else {
+            // 1 below v1, 2 from v1 to v2, 3 above v2 (branch-free).
+            1 + usize::from(v >= self.v1) + usize::from(v > self.v2)
+        }
+    }
+
+    /// The wear coefficient K (dimensionless) at pressure `pressure` (Pa) and slip
+    /// velocity `slip_velocity` (m/s) for the hardness `hardness` (Pa).
+    #[inline]
+    pub fn coefficient(&self, pressure: f64, slip_velocity: f64, hardness: f64) -> f64 {
+        self.k[self.region(pressure, slip_velocity, hardness)]
+    }
+
+    /// Check the map: finite coefficients >= 0, a positive finite pressure ratio and
+    /// finite velocity boundaries with 0 <= v1 <= v2.
+    pub fn validate(&self) -> Result<()> {
+        const NAMES: [&str; 4] = ["k1", "k2", "k3", "k4"];
+        for (name, &k) in NAMES.iter().zip(&self.k) {
+            if !(k.is_finite() && k >= 0.0) {
+                return Err(ContactError::InvalidArgument {
+                    name,
+                    value: k,
+                    reason: "wear coefficients must be finite and >= 0",
+                });
+            }
+        }
+        positive("pressure_ratio", self.pressure_ratio)?;
+        if !(self.v1.is_finite() && self.v1 >= 0.0) {
+            return Err(ContactError::InvalidArgument {
+                name: "v1",
+                value: self.v1,
+                reason: "must be finite and >= 0",
+            });
+        }
+        if !(self.v2.is_finite() && self.v2 >= self.v1) {
+            return Err(ContactError::InvalidArgument {
+                name: "v2",
+                value: self.v2,
+                reason: "must be finite and >= v1",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for JendelMap {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// The wear law of a contact patch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WearLaw {
+    /// Archard's law with the coefficient from a wear map, cell by cell (paper Eq. 1, 2).
+    Archard(JendelMap),
+    /// The USFD T-gamma function ([`usfd_wear_rate`]) of the whole patch, distributed
+    /// over the strips in proportion to their frictional work; density [`STEEL_DENSITY`].
+    TGamma,
+}
+
+impl Default for WearLaw {
+    fn default() -> Self {
+        Self::Archard(JendelMap::paper())
+    }
+}
+
+/// The USFD wear function: wear rate in µg per metre rolled per mm² of contact area
+/// against the frictional power per unit area `T γ / A` in N/mm².
+///
+/// `5.3 x` below 10.4; 55.0 from 10.4 to 77.2; `61.9 x - 4778.7` above 77.2 (Lewis &
+/// Dwyer-Joyce 2004; Braghin et al. 2006; ../shared/reference/README.md). The published
+/// function is discontinuous at 77.2 (55.0 below, 0.0 just above, since
+/// 61.9 x 77.2 - 4778.7 = 0); that is kept. Negative input is treated by its magnitude.
+#[inline]
+pub fn usfd_wear_rate(t_gamma_per_area: f64) -> f64 {
+    let x = t_gamma_per_area.abs();
+    if x < 10.4 {
+        5.3 * x
+    } else if x <= 77.2 {
+        55.0
+    } else {
+        61.9 * x - 4778.7
+    }
+}
+
+/// The contact patch energy of paper Eq. 4, `|Fx ξ| + |Fy η| + |Mz φ|` (N).
+///
+/// The paper writes `E = Tx γx + Ty γy + Mz γspin`. With Kalker's convention the creep
+/// forces oppose the creepages, so the products are negative (dissipation); the magnitude
+/// of each term is reported, so that E >= 0 whatever the sign convention of the input.
+#[inline]
+pub fn patch_energy(forces: &CreepForces, xi: f64, eta: f64, phi: f64) -> f64 {
+    (forces.fx * xi).abs() + (forces.fy * eta).abs() + (forces.mz * phi).abs()
+}
+
+/// Model settings shared by all samples: wear law, hardness and FASTSIM's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WearSettings {
+    /// The wear law.
+    pub law: WearLaw,
+    /// Hardness of the wheel, Pa (Archard's H and the K1 threshold of the map).
+    pub hardness: f64,
+    /// Coefficient of friction.
+    pub mu: f64,
+    /// Combined shear modulus, Pa.
+    pub shear_modulus: f64,
+    /// Combined Poisson's ratio.
+    pub poisson: f64,
+    /// FASTSIM's traction bound (the wear always uses the Hertz pressure).
+    pub bound: TractionBound,
+    /// FASTSIM's grid.
+    pub grid: Grid,
+}
+
+impl WearSettings {
+    /// Check every scalar (the grid is re-validated).
+    pub fn validate(&self) -> Result<()> {
+        positive("hardness", self.hardness)?;
+        positive("mu", self.mu)?;
+        positive("shear_modulus", self.shear_modulus)?;
+        poisson("poisson", self.poisson)?;
+        Grid::new(self.grid.nx, self.grid.ny)?;
+        if let WearLaw::Archard(map) = &self.law {
+            map.validate()?;
+        }
+        Ok(())
+    }
+}
+
+/// One contact sample: Hertz ellipse, normal force, creepages and rolling speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatchSample {
+    /// Semi-axis along the rolling direction, m.
+    pub a: f64,
+    /// Lateral semi-axis, m.
+    pub b: f64,
+    /// Normal force, N.
+    pub normal_force: f64,
+    /// Longitudinal creepage.
+    pub xi: f64,
+    /// Lateral creepage.
+    pub eta: f64,
+    /// Spin creepage, rad/m.
+    pub phi: f64,
+    /// Rolling speed V, m/s (turns FASTSIM's slip into slip velocity for the wear map).
+    pub speed: f64,
+}
+
+/// The wear of one contact patch.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PatchWear {
+    /// Lateral position of each strip centre in the contact frame, m (from -b to +b).
+    pub y: Vec<f64>,
+    /// Width of every strip, m (`2b / ny`).
+    pub dy: f64,
+    /// Depth removed from the tread by one passage through the patch, per strip, m.
+    pub depth: Vec<f64>,
+    /// Wear volume per metre rolled, m³/m: `Σ_j depth_j dy`.
+    pub volume_rate: f64,
+    /// Wear volume of one passage, m³: the volume removed while the wheel rolls the patch
+    /// length 2a, `2a · volume_rate` (for uniform sliding this is Archard's K N D / H with
+    /// D = |slip| 2a the sliding distance of a point crossing the patch).
+    pub volume: f64,
+    /// Contact patch energy (paper Eq. 4, magnitudes), N.
+    pub energy: f64,
+    /// FASTSIM's creep forces on the wheel.
+    pub forces: CreepForces,
+}
+
+/// Totals of one patch computed into caller-owned strip buffers.
+#[derive(Debug, Clone, Copy)]
+struct PatchTotals {
+    forces: CreepForces,
+    energy: f64,
+    volume_rate: f64,
+}
+
+/// The FASTSIM problem of a sample (validating it).
+fn problem(s: &PatchSample, set: &WearSettings) -> Result<Problem> {
+    positive("speed", s.speed)?;
+    Problem::new(&FastsimInput {
+        a: s.a,
+        b: s.b,
+        normal_force: s.normal_force,
+        xi: s.xi,
+        eta: s.eta,
+        phi: s.phi,
+        mu: set.mu,
+        shear_modulus: set.shear_modulus,
+        poisson: set.poisson,
+        bound: set.bound,
+    })
+}
+
+/// `∫_0^u sqrt(1 - t²) dt`, the antiderivative of the Hertz pressure shape along x.
+#[inline]
+fn shape_integral(u: f64) -> f64 {
+    let u = u.clamp(-1.0, 1.0);
+    0.5 * (u * (1.0 - u * u).max(0.0).sqrt() + u.asin())
+}
+
+/// Mean of `sqrt(1 - u²)` over `[lo, hi]` inside the patch, by 3-point Gauss-Legendre
+/// (relative error below 1e-4 on any interval between two nodes: they stay at least half
+/// a cell clear of the edges, where the square root is singular).
+#[inline]
+fn shape_mean(lo: f64, hi: f64) -> f64 {
+    let f = |u: f64| (1.0 - u * u).max(0.0).sqrt();
+    let (m, d) = (0.5 * (lo + hi), 0.5 * (hi - lo) * 0.774_596_669_241_483_4);
+    (5.0 * f(m - d) + 8.0 * f(m) + 5.0 * f(m + d)) / 18.0
+}
+
+/// Shape G(u) of FASTSIM's traction bound along a strip: `1 - u²` or `sqrt(1 - u²)`.
+#[inline]
+fn bound_shape(bound: TractionBound, u: f64) -> f64 {
+    let q = (1.0 - u * u).max(0.0);
+    match bound {
+        TractionBound::Parabolic => q,
+        TractionBound::Elliptic => q.sqrt(),
+    }
+}
+
+/// `∫_lo^hi sqrt(1 - u²) G'(u) du`, the pressure shape weighted by the bound's slope
+/// (closed forms: `-2u sqrt(1 - u²)` and `-u` integrate exactly).
+#[inline]
+fn pressure_bound_slope(bound: TractionBound, lo: f64, hi: f64) -> f64 {
+    match bound {
+        TractionBound::Parabolic => {
+            let c = |u: f64| {
+                let q = (1.0 - u * u).max(0.0);
+                q * q.sqrt()
+            };
+            2.0 / 3.0 * (c(hi) - c(lo))
+        }
+        TractionBound::Elliptic => 0.5 * (lo * lo - hi * hi),
+    }
+}
+
+/// The bound correction of the wear of an interval `[lo, hi]` that slides throughout
+/// (its traction following the bound): `mean (G(lo) - G(hi)) + ∫ sqrt(1 - u²) G' du`.
+///
+/// Where the traction follows the bound g = g_j G, the slip rate along the flow is
+/// `L (r - dg/dζ)`: the rigid part `L r` is uniform over the interval, but the release
+/// of the bound is not (it concentrates where G is steep). The exact wear of the
+/// interval is `P_j (mean |Δs| + L g_j c)` with this `c`; it matters where the bound is
+/// steep near the trailing edge, above all for the elliptic bound.
+#[inline]
+fn bound_correction(bound: TractionBound, lo: f64, hi: f64, mean: f64) -> f64 {
+    mean * (bound_shape(bound, lo) - bound_shape(bound, hi)) + pressure_bound_slope(bound, lo, hi)
+}
+
+/// Quadrature of the Hertz pressure along the strips for one FASTSIM grid, shared by all
+/// samples (read-only).
+///
+/// FASTSIM's node i of a strip (`u_i = 1 - (2i + 1)/nx` in units of the strip's
+/// half-length a_j) carries the slip accumulated over the interval `(u_i, u_{i-1}]`
+/// (`u_{-1} = 1`, the leading edge): FASTSIM's slip times the interval length,
+/// `s_i (u_{i-1} - u_i) a_j = L (p_i - t_i)`, is exactly the slip displacement of that
+/// interval. The pressure that displacement works against is the Hertz pressure averaged
+/// over the interval, `mean[i]` (exact, from the antiderivative), with the correction
+/// `corr[i]` for the non-uniform slip of a traction following the bound. Sampling the
+/// pressure at the node instead puts the slip half a cell too far towards the trailing
+/// edge, where in partial slip the slip zone lies and the pressure falls like a square
+/// root: the wear then converges slowly (26 % low on 20 x 20 at ξ = 1e-3, 11 % on
+/// 40 x 40). The interval from the last node to the trailing edge (`[-1, u_{nx-1}]`) is
+/// the "tail", where the remaining traction is released by slip as the material leaves
+/// the patch; FASTSIM's recursion is continued there on [`TAIL_STEPS`] sub-intervals.
+#[derive(Debug, Clone)]
+struct Quadrature {
+    nx: usize,
+    ny: usize,
+    bound: TractionBound,
+    /// Node positions u_i.
+    u: Vec<f64>,
+    /// Interval lengths `u_{i-1} - u_i` (in units of a_j).
+    du: Vec<f64>,
+    /// Mean of `sqrt(1 - u²)` over each interval.
+    mean: Vec<f64>,
+    /// Bound correction of each interval ([`bound_correction`]).
+    corr: Vec<f64>,
+    /// Shape G of FASTSIM's bound along x at the nodes.
+    bound_node: Vec<f64>,
+    /// Sub-nodes of the tail (the last is the trailing edge, u = -1).
+    tail_u: [f64; TAIL_STEPS],
+    /// Lengths of the tail's sub-intervals (units of a_j).
+    tail_du: [f64; TAIL_STEPS],
+    /// Mean of `sqrt(1 - u²)` over each sub-interval of the tail.
+    tail_mean: [f64; TAIL_STEPS],
+    /// Bound correction of each sub-interval of the tail.
+    tail_corr: [f64; TAIL_STEPS],
+    /// Bound shape G at the tail's sub-nodes (0 at the edge).
+    tail_bound: [f64; TAIL_STEPS],
+    /// Strip centres `v_j = y_j / b`.
+    v: Vec<f64>,
+    /// `sqrt(1 - v_j²)` per strip (a_j / a).
+    sqrt_qy: Vec<f64>,
+    /// Shape of FASTSIM's bound across the strips: `1 - v²` or `sqrt(1 - v²)`.
+    bound_strip: Vec<f64>,
+    /// `Σ_j (1 - v_j²)`.
+    qy_sum: f64,
+    /// Shape sums of FASTSIM's traction bound (its normalisation).
+    bound_x: f64,
+    bound_y: f64,
+}
+
+impl Quadrature {
+    fn new(grid: Grid, bound: TractionBound) -> Self {
+        let (nx, ny) = (grid.nx, grid.ny);
+        let u: Vec<f64> = (0..nx)
+            .map(|i| 1.0 - (2 * i + 1) as f64 / nx as f64)
+            .collect();
+        let mean_of = |lo: f64, hi: f64| (shape_integral(hi) - shape_integral(lo)) / (hi - lo);
+        let (mut du, mut mean, mut corr) = (Vec::new(), Vec::new(), Vec::new());
+        let mut prev = 1.0;
+        for &ui in &u {
+            let m = mean_of(ui, prev);
+            du.push(prev - ui);
+            mean.push(m);
+            corr.push(bound_correction(bound, ui, prev, m));
+            prev = ui;
+        }
+        let mut tail_u = [0.0; TAIL_STEPS];
+        let mut tail_du = [0.0; TAIL_STEPS];
+        let mut tail_mean = [0.0; TAIL_STEPS];
+        let mut tail_corr = [0.0; TAIL_STEPS];
+        let mut tail_bound = [0.0; TAIL_STEPS];
+        // Graded towards the edge (distance ∝ (1 - m/M)²): the elliptic bound falls like
+        // a square root there, and its slip zone at small creepage is far shorter than a
+        // cell.
+        let h = prev + 1.0;
+        for m in 0..TAIL_STEPS {
+            let r = 1.0 - (m + 1) as f64 / TAIL_STEPS as f64;
+            let u = if m + 1 == TAIL_STEPS {
+                -1.0
+            } else {
+                -1.0 + h * r * r
+            };
+            let up = if m == 0 { prev } else { tail_u[m - 1] };
+            tail_u[m] = u;
+            tail_du[m] = up - u;
+            tail_mean[m] = mean_of(u, up);
+            tail_corr[m] = bound_correction(bound, u, up, tail_mean[m]);
+            tail_bound[m] = bound_shape(bound, u);
+        }
+        let v: Vec<f64> = (0..ny)
+            .map(|j| -1.0 + (2 * j + 1) as f64 / ny as f64)
+            .collect();
+        let qy: Vec<f64> = v.iter().map(|v| 1.0 - v * v).collect();
+        let qy_sum = qy.iter().sum();
+        let sqrt_qy: Vec<f64> = qy.iter().map(|q| q.sqrt()).collect();
+        let bound_node: Vec<f64> = u.iter().map(|&u| bound_shape(bound, u)).collect();
+        let bound_strip = match bound {
+            TractionBound::Parabolic => qy.clone(),
+            TractionBound::Elliptic => sqrt_qy.clone(),
+        };
+        // FASTSIM's normalisation of its bound (fastsim.rs, `bound_peak`).
+        let bound_x = bound_node.iter().sum();
+        let bound_y = sqrt_qy.iter().zip(&bound_strip).map(|(q, b)| q * b).sum();
+        Self {
+            nx,
+            ny,
+            bound,
+            u,
+            du,
+            mean,
+            corr,
+            bound_node,
+            tail_u,
+            tail_du,
+            tail_mean,
+            tail_corr,
+            tail_bound,
+            v,
+            sqrt_qy,
+            bound_strip,
+            qy_sum,
+            bound_x,
+            bound_y,
+        }
+    }
+
+    /// Mean pressure shape, bound correction and sliding fraction of an interval
+    /// `[lo, lo + du]` whose upstream end was in stick: the onset lies where
+    /// `f = |trial| - bound` crosses 0, between `f_prev <= 0` upstream and `f_here > 0`.
+    #[inline]
+    fn onset(&self, lo: f64, du: f64, f_prev: f64, f_here: f64) -> (f64, f64, f64) {
+        let f_prev = f_prev.min(0.0);
+        let sliding = 1.0 - (f_prev / (f_prev - f_here)).clamp(0.0, 1.0);
+        if sliding > 1e-9 {
+            let hi = lo + sliding * du;
+            let mean = shape_mean(lo, hi);
+            (mean, bound_correction(self.bound, lo, hi, mean), sliding)
+        } else {
+            ((1.0 - lo * lo).max(0.0).sqrt(), 0.0, 1e-9)
+        }
+    }
+}
+
+/// Caller-owned buffers of the kernel, one set per thread or task: allocation-free reuse.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    /// Per-strip passage depth (the result).
+    depth: Vec<f64>,
+    /// FASTSIM's cell fields (index `j nx + i`): traction and slip.
+    px: Vec<f64>,
+    py: Vec<f64>,
+    sx: Vec<f64>,
+    sy: Vec<f64>,
+    /// Per-strip slip state of the tail recursion.
+    tail_slip: Vec<bool>,
+}
+
+impl Scratch {
+    fn new(grid: Grid) -> Self {
+        let n = grid.cells();
+        Self {
+            depth: vec![0.0; grid.ny],
+            px: vec![0.0; n],
+            py: vec![0.0; n],
+            sx: vec![0.0; n],
+            sy: vec![0.0; n],
+            tail_slip: vec![false; grid.ny],
+        }
+    }
+}
+
+/// The wear kernel: per-strip passage depth into `scratch.depth`. Allocation-free.
+///
+/// Per node, the slip displacement `|Δs| = |s| Δx` (m) of its interval works against the
+/// interval's mean Hertz pressure `p̄` (Pa); Eq. 2 summed over the interval gives the
+/// depth `K(p̄, V |Δs| / ℓ) p̄ |Δs| / H`, where ℓ is the length of the interval that
+/// slides: the whole interval, or, where the stick zone ends inside it, the part after
+/// the onset (located by linear interpolation of `|trial| - bound` between the nodes).
+/// The tail (last node to trailing edge) continues FASTSIM's recursion on sub-intervals
+/// down to the bound 0 at the edge, which releases the remaining traction by slip.
+fn patch_into(
+    p: &Problem,
+    speed: f64,
+    set: &WearSettings,
+    quad: &Quadrature,
+    scratch: &mut Scratch,
+) -> Result<PatchTotals> {
+    let (nx, ny) = (quad.nx, quad.ny);
+    let grid = Grid { nx, ny };
+    let Scratch {
+        depth,
+        px: cpx,
+        py: cpy,
+        sx: csx,
+        sy: csy,
+        tail_slip,
+    } = scratch;
+    let (depth, cpx, cpy) = (&mut depth[..ny], &mut cpx[..nx * ny], &mut cpy[..nx * ny]);
+    let (csx, csy) = (&mut csx[..nx * ny], &mut csy[..nx * ny]);
+    let dy = 2.0 * p.b / ny as f64;
+    let h = set.hardness;
+    // Hertz pressure peak normalised so that Σ_j dy a_j P_j (π/2) = N on this grid (the
+    // x-quadrature is exact, the strips are midpoint samples in y): P_j = p0 sqrt(qy_j).
+    let p0 = p.normal_force / (dy * p.a * 0.5 * PI * quad.qy_sum);
+    // FASTSIM's bound peak (fastsim.rs, `bound_peak`), for the onset interpolation and
+    // the tails.
+    let g0 =
+        p.mu * p.normal_force / (4.0 * p.a * p.b / (nx * ny) as f64 * quad.bound_x * quad.bound_y);
+    let l_slip = p.l_slip;
+    let archard = match set.law {
+        WearLaw::Archard(map) => Some(map),
+        WearLaw::TGamma => None,
+    };
+    // Pass 1: FASTSIM, keeping the cell fields.
+    let forces = p
+        .sweep(grid, |k, c| {
+            cpx[k] = c.px;
+            cpy[k] = c.py;
+            csx[k] = c.sx;
+            csy[k] = c.sy;
+        })
+        .checked()?;
+    // Pass 2, strip by strip: the wear of each interval.
+    let rate_y0 = p.eta * p.inv_l2;
+    for (j, depth_j) in depth.iter_mut().enumerate() {
+        let sq = quad.sqrt_qy[j];
+        let aj = p.a * sq; // strip half-length, m
+        let pj = p0 * sq; // Hertz pressure on the strip's centre line, Pa
+        let gj = g0 * quad.bound_strip[j]; // FASTSIM's bound on the strip's centre line
+        let row = j * nx;
+        // Σ K p |Δs| (Archard, Pa m) or Σ |p_t · Δs| (T-gamma, J/m²).
+        let mut acc = 0.0;
+        // The leading edge counts as sliding: there the traction and its bound are 0.
+        let mut was_slipping = true;
+        for i in 0..nx {
+            let (sx, sy) = (csx[row + i], csy[row + i]);
+            // Stick nodes have exactly zero slip and wear nothing.
+            if sx == 0.0 && sy == 0.0 {
+                was_slipping = false;
+                continue;
+            }
+            let step = quad.du[i] * aj; // interval length, m
+            let slip = (sx * sx + sy * sy).sqrt(); // |s|, dimensionless
+            let disp = slip * step; // slip displacement of the interval, m
+            if let Some(map) = archard {
+                let (mean, corr, sliding) = if was_slipping {
+                    (quad.mean[i], quad.corr[i], 1.0)
+                } else {
+                    // Onset inside the interval (i > 0: node i-1 sticks).
+                    let (ppx, ppy) = (cpx[row + i - 1], cpy[row + i - 1]);
+                    let f_prev = (ppx * ppx + ppy * ppy).sqrt() - gj * quad.bound_node[i - 1];
+                    quad.onset(quad.u[i], quad.du[i], f_prev, disp / l_slip)
+                };
+                // Mean Hertz pressure (Pa) and slip velocity V |Δs| / ℓ over the sliding
+                // length ℓ (m/s).
+                let pressure = pj * mean;
+                let v_slip = speed * slip / sliding;
+                // Eq. 2 summed over the interval, before the division by H:
+                // K p |v_s| (ℓ / V) = K p |Δs| (Pa m), with the bound correction.
+                let work = pj * (mean * disp + l_slip * gj * corr).max(0.0);
+                acc += map.coefficient(pressure, v_slip, h) * work;
+            } else {
+                // Frictional work per unit area of the strip's material per passage.
+                acc += (cpx[row + i] * sx + cpy[row + i] * sy).abs() * step;
+            }
+            was_slipping = true;
+        }
+        *depth_j = acc;
+        tail_slip[j] = was_slipping;
+    }
+    // The tails, from the last node to the trailing edge: FASTSIM's recursion on
+    // TAIL_STEPS sub-intervals, ending with the bound 0 at the edge (the material leaves
+    // the patch and its remaining traction is released by slip). The strips are the inner
+    // loop: their recursions are independent and overlap in the processor. The last
+    // node's traction of strip j is cpx, cpy[j nx + nx - 1]; the recursion runs in place.
+    let mut bound_prev = quad.bound_node[nx - 1];
+    for m in 0..TAIL_STEPS {
+        let (u, du) = (quad.tail_u[m], quad.tail_du[m]);
+        let u_mid = u + 0.5 * du;
+        for (j, depth_j) in depth.iter_mut().enumerate() {
+            let k = j * nx + nx - 1;
+            let sq = quad.sqrt_qy[j];
+            let aj = p.a * sq;
+            let step = du * aj;
+            let y = p.b * quad.v[j];
+            let (tpx, tpy) = (cpx[k], cpy[k]);
+            let tx = tpx - (p.xi * p.inv_l1 - p.phi * y * p.inv_l3) * step;
+            let ty = tpy - (rate_y0 + p.phi * u_mid * aj * p.inv_l3) * step;
+            let t = (tx * tx + ty * ty).sqrt();
+            let gj = g0 * quad.bound_strip[j];
+            let g = gj * quad.tail_bound[m];
+            let slipping = t > g;
+            let scale = if slipping { g / t } else { 1.0 };
+            cpx[k] = tx * scale;
+            cpy[k] = ty * scale;
+            let was_slipping = tail_slip[j];
+            tail_slip[j] = slipping;
+            if !slipping {
+                continue;
+            }
+            let disp = l_slip * (t - g); // slip displacement of the sub-interval, m
+            if let Some(map) = archard {
+                let (mean, corr, sliding) = if was_slipping {
+                    (quad.tail_mean[m], quad.tail_corr[m], 1.0)
+                } else {
+                    let f_prev = (tpx * tpx + tpy * tpy).sqrt() - gj * bound_prev;
+                    quad.onset(u, du, f_prev, t - g)
+                };
+                let pj = p0 * sq;
+                let v_slip = speed * disp / (sliding * step); // m/s
+                let work = pj * (mean * disp + l_slip * gj * corr).max(0.0);
+                *depth_j += map.coefficient(pj * mean, v_slip, h) * work;
+            } else {
+                // Mean traction over the sub-interval, times the slip displacement.
+                *depth_j += 0.5 * ((tpx * tpx + tpy * tpy).sqrt() + g) * disp;
+            }
+        }
+        bound_prev = quad.tail_bound[m];
+    }
+    let energy = patch_energy(&forces, p.xi, p.eta, p.phi);
+    let volume_rate = match set.law {
+        WearLaw::Archard(_) => {
+            let inv_h = 1.0 / h;
+            let mut sum = 0.0;
+            for d in depth.iter_mut() {
+                *d *= inv_h; // Pa m / Pa = m
+                sum += *d;
+            }
+            sum * dy
+        }
+        WearLaw::TGamma => {
+            // Contact area A = πab, m²; in mm² (the USFD function's unit): x 1e6.
+            let area_mm2 = PI * p.a * p.b * 1e6;
+            // Tγ / A in N/mm²; the rate in µg per metre rolled per mm² of contact.
+            let rate = usfd_wear_rate(energy / area_mm2);
+            // Mass per metre rolled: µg/m = 1e-9 kg/m; volume per metre rolled (m³/m)
+            // dividing by the density (kg/m³).
+            let volume_rate = rate * area_mm2 * 1e-9 / STEEL_DENSITY;
+            // `depth` holds each strip's frictional work: scale it so that
+            // Σ_j depth_j dy = volume_rate.
+            let total: f64 = depth.iter().sum::<f64>() * dy;
+            if total > 0.0 && volume_rate > 0.0 {
+                let scale = volume_rate / total;
+                for d in depth.iter_mut() {
+                    *d *= scale;
+                }
+                volume_rate
+            } else {
+                depth.fill(0.0);
+                0.0
+            }
+        }
+    };
+    if !(volume_rate.is_finite() && energy.is_finite()) {
+        return Err(ContactError::OutOfRange {
+            what: "wear",
+            reason: "the inputs overflow double precision: check their units and magnitudes",
+        });
+    }
+    Ok(PatchTotals {
+        forces,
+        energy,
+        volume_rate,
+    })
+}
+
+/// The wear of one contact patch (N > 0): per-strip depth of one passage, wear volume and
+/// contact patch energy.
+///
+/// Errors name the offending argument (`a`, `b`, `normal_force`, `xi`, `eta`, `phi`,
+/// `speed`, or a setting).
+pub fn patch_wear(sample: &PatchSample, settings: &WearSettings) -> Result<PatchWear> {
+    settings.validate()?;
+    let p = problem(sample, settings)?;
+    let quad = Quadrature::new(settings.grid, settings.bound);
+    let ny = settings.grid.ny;
+    let mut scratch = Scratch::new(settings.grid);
+    let t = patch_into(&p, sample.speed, settings, &quad, &mut scratch)?;
+    let dy = 2.0 * p.b / ny as f64;
+    let y = (0..ny)
+        .map(|j| p.b * (-1.0 + (2 * j + 1) as f64 / ny as f64))
+        .collect();
+    Ok(PatchWear {
+        y,
+        dy,
+        depth: scratch.depth,
+        volume_rate: t.volume_rate,
+        volume: t.volume_rate * 2.0 * p.a,
+        energy: t.energy,
+        forces: t.forces,
+    })
+}
+
+/// A uniform grid of the wheel-profile lateral coordinate: points `s0 + i ds`,
+/// `i = 0..n`, each the centre of a bin of width `ds`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfileGrid {
+    /// First point, m.
+    pub s0: f64,
+    /// Spacing, m.
+    pub ds: f64,
+    /// Number of points.
+    pub n: usize,
+}
+
+impl ProfileGrid {
+    /// Check: finite `s0`, positive finite `ds`, 1 <= n <= [`MAX_PROFILE_GRID`].
+    pub fn validate(&self) -> Result<()> {
+        finite("s0", self.s0)?;
+        positive("ds", self.ds)?;
+        if self.n == 0 || self.n > MAX_PROFILE_GRID {
+            return Err(ContactError::InvalidArgument {
+                name: "n",
+                value: self.n as f64,
+                reason: "the profile grid must have 1..=1,000,000 points",
+            });
+        }
+        let end = self.s0 + self.ds * self.n as f64;
+        if !end.is_finite() {
+            return Err(ContactError::InvalidArgument {
+                name: "ds",
+                value: self.ds,
+                reason: "the profile grid overflows double precision",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Arrays of recorded contact samples, one entry per sample; all slices have the same
+/// length. Samples with `normal_force == 0` (no contact, as the vehicle records absent
+/// second contacts) contribute nothing; their other entries need only be finite.
+#[derive(Debug, Clone, Copy)]
+pub struct WearSamples<'a> {
+    /// Normal forces, N (>= 0).
+    pub normal_force: &'a [f64],
+    /// Semi-axes along the rolling direction, m.
+    pub a: &'a [f64],
+    /// Lateral semi-axes, m.
+    pub b: &'a [f64],
+    /// Longitudinal creepages.
+    pub xi: &'a [f64],
+    /// Lateral creepages.
+    pub eta: &'a [f64],
+    /// Spin creepages, rad/m.
+    pub phi: &'a [f64],
+    /// Rolling speeds V, m/s.
+    pub speed: &'a [f64],
+    /// Contact position on the wheel profile s_c, m.
+    pub position: &'a [f64],
+    /// Rolling radii R, m.
+    pub radius: &'a [f64],
+    /// Duration represented by each sample dt_s, s (>= 0).
+    pub duration: &'a [f64],
+    /// Orientation of the contact frame's y axis along the profile coordinate: +1 or -1.
+    /// Strip j sits at `s_c + lateral_sign * y_j`.
+    pub lateral_sign: &'a [f64],
+}
+
+impl WearSamples<'_> {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.normal_force.len()
+    }
+
+    /// True when there is no sample.
+    pub fn is_empty(&self) -> bool {
+        self.normal_force.is_empty()
+    }
+
+    fn check_lengths(&self) -> Result<()> {
+        let n = self.len();
+        for (name, found) in [
+            ("a", self.a.len()),
+            ("b", self.b.len()),
+            ("xi", self.xi.len()),
+            ("eta", self.eta.len()),
+            ("phi", self.phi.len()),
+            ("speed", self.speed.len()),
+            ("position", self.position.len()),
+            ("radius", self.radius.len()),
+            ("duration", self.duration.len()),
+            ("lateral_sign", self.lateral_sign.len()),
+        ] {
+            if found != n {
+                return Err(ContactError::LengthMismatch {
+                    name,
+                    found,
+                    expected: n,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn sample(&self, k: usize) -> PatchSample {
+        PatchSample {
+            a: self.a[k],
+            b: self.b[k],
+            normal_force: self.normal_force[k],
+            xi: self.xi[k],
+            eta: self.eta[k],
+            phi: self.phi[k],
+            speed: self.speed[k],
+        }
+    }
+
+    /// Check entry `k` (argument errors without the index).
+    fn check(&self, k: usize, set: &WearSettings) -> Result<()> {
+        let n = self.normal_force[k];
+        if !(n.is_finite() && n >= 0.0) {
+            return Err(ContactError::InvalidArgument {
+                name: "normal_force",
+                value: n,
+                reason: "must be finite and >= 0 (0: no contact)",
+            });
+        }
+        for (name, v) in [
+            ("a", self.a[k]),
+            ("b", self.b[k]),
+            ("xi", self.xi[k]),
+            ("eta", self.eta[k]),
+            ("phi", self.phi[k]),
+            ("speed", self.speed[k]),
+            ("position", self.position[k]),
+            ("radius", self.radius[k]),
+        ] {
+            finite(name, v)?;
+        }
+        let dt = self.duration[k];
+        if !(dt.is_finite() && dt >= 0.0) {
+            return Err(ContactError::InvalidArgument {
+                name: "duration",
+                value: dt,
+                reason: "must be finite and >= 0",
+            });
+        }
+        let sign = self.lateral_sign[k];
+        if sign != 1.0 && sign != -1.0 {
+            return Err(ContactError::InvalidArgument {
+                name: "lateral_sign",
+                value: sign,
+                reason: "must be +1 or -1",
+            });
+        }
+        if n > 0.0 {
+            problem(&self.sample(k), set)?;
+            positive("radius", self.radius[k])?;
+        }
+        Ok(())
+    }
+}
+
+/// Wear of many samples accumulated on the wheel profile.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WearAccumulation {
+    /// Circumferentially averaged wear depth at each point of the profile grid, m.
+    pub depth: Vec<f64>,
+    /// Total wear volume, m³: Σ_k volume_rate_k V_k dt_k (including any part deposited
+    /// off the grid).
+    pub volume: f64,
+    /// Volume of the wear that fell outside the profile grid, m³ (not in `depth`).
+    pub off_grid_volume: f64,
+    /// Frictional work of the patches, J: Σ_k E_k V_k dt_k (E of Eq. 4 in N is the
+    /// frictional power per unit rolling speed).
+    pub work: f64,
+    /// Time integral of the contact patch energy, N s: Σ_k E_k dt_k.
+    pub energy_time: f64,
+    /// Time in contact, s: Σ dt_k over the samples with N > 0 (the time-weighted mean
+    /// patch energy is `energy_time / contact_time`).
+    pub contact_time: f64,
+    /// Number of samples in contact (N > 0).
+    pub contacts: usize,
+}
+
+impl WearAccumulation {
+    fn zeroed(n: usize) -> Self {
+        Self {
+            depth: vec![0.0; n],
+            ..Self::default()
+        }
+    }
+
+    fn reset(&mut self) {
+        self.depth.fill(0.0);
+        self.volume = 0.0;
+        self.off_grid_volume = 0.0;
+        self.work = 0.0;
+        self.energy_time = 0.0;
+        self.contact_time = 0.0;
+        self.contacts = 0;
+    }
+
+    fn add(&mut self, other: &Self) {
+        for (d, o) in self.depth.iter_mut().zip(&other.depth) {
+            *d += o;
+        }
+        self.volume += other.volume;
+        self.off_grid_volume += other.off_grid_volume;
+        self.work += other.work;
+        self.energy_time += other.energy_time;
+        self.contact_time += other.contact_time;
+        self.contacts += other.contacts;
+    }
+}
+
+/// One task's accumulator and scratch.
+struct Task {
+    acc: WearAccumulation,
+    scratch: Scratch,
+}
+
+/// Deposit `amount` (depth x width, m²) spread uniformly over `[lo, hi]` onto the bins of
+/// `grid` (bin i covers `s0 + (i ± 1/2) ds`) by exact overlap, adding `amount x overlap
+/// fraction` to `sums`; returns the part that fell off the grid.
+#[inline]
+fn deposit(sums: &mut [f64], grid: &ProfileGrid, lo: f64, hi: f64, amount: f64) -> f64 {
+    // Positions in bin units, bin i spanning [i, i + 1).
+    let t_lo = (lo - grid.s0) / grid.ds + 0.5;
+    let t_hi = (hi - grid.s0) / grid.ds + 0.5;
+    let n = grid.n as f64;
+    let width = t_hi - t_lo;
+    let (c_lo, c_hi) = (t_lo.max(0.0), t_hi.min(n));
+    if c_hi <= c_lo {
+        return amount;
+    }
+    let density = amount / width;
+    let first = c_lo.floor() as usize;
+    let last = ((c_hi.ceil() as usize).max(first + 1)).min(grid.n);
+    for (i, s) in sums.iter_mut().enumerate().take(last).skip(first) {
+        let overlap = (c_hi.min((i + 1) as f64) - c_lo.max(i as f64)).max(0.0);
+        *s += density * overlap;
+    }
+    // The parts beyond either end of the grid (exactly 0 when the strip lies inside).
+    density * ((c_lo - t_lo) + (t_hi - c_hi))
+}
+
+/// Accumulate the wear of every sample onto the profile grid (HARD-PARTS.md §3, steps
+/// 1-4).
+///
+/// For sample k, strip j (lateral centre y_j, width dy) sits at
+/// `s = s_c[k] + lateral_sign[k] y_j` on the profile. During `dt_s[k]` a length
+/// `V dt_s` of tread passes the contact, the fraction `V dt_s / (2πR)` of the
+/// circumference: the circumferential mean depth increment is the strip's passage depth
+/// times that fraction, spread over the strip's width `[s - dy/2, s + dy/2]` and
+/// deposited onto the grid bins by exact overlap (so that `Σ depth ds 2πR` is the wear
+/// volume on the grid).
+///
+/// All entries are validated first; the error names the array and the index of the first
+/// bad entry ([`ContactError::InvalidBatchEntry`]). The samples are processed in parallel
+/// in fixed chunks whose results are summed in chunk order: the result is bit-identical
+/// from run to run and for any number of threads. No allocation per sample.
+pub fn wear_accumulate(
+    samples: &WearSamples<'_>,
+    settings: &WearSettings,
+    grid: &ProfileGrid,
+) -> Result<WearAccumulation> {
+    settings.validate()?;
+    grid.validate()?;
+    samples.check_lengths()?;
+    let n = samples.len();
+    if let Some(k) = (0..n)
+        .into_par_iter()
+        .with_min_len(1024)
+        .find_first(|&k| samples.check(k, settings).is_err())
+    {
+        samples.check(k, settings).map_err(|e| at_index(e, k))?;
+    }
+    let quad = Quadrature::new(settings.grid, settings.bound);
+    let chunks = n.div_ceil(CHUNK);
+    // Tasks per wave: the memory for their grids stays near 32 MB whatever the grid size;
+    // the wave size does not change the result (the chunks are summed in order).
+    let wave = ((1usize << 22) / grid.n).clamp(2, 64).min(chunks.max(1));
+    let mut tasks: Vec<Task> = (0..wave)
+        .map(|_| Task {
+            acc: WearAccumulation::zeroed(grid.n),
+            scratch: Scratch::new(settings.grid),
+        })
+        .collect();
+    let mut total = WearAccumulation::zeroed(grid.n);
+    let mut c0 = 0;
+    while c0 < chunks {
+        let m = wave.min(chunks - c0);
+        tasks[..m]
+            .par_iter_mut()
+            .enumerate()
+            .try_for_each(|(w, task)| {
+                let start = (c0 + w) * CHUNK;
+                let end = (start + CHUNK).min(n);
+                task.acc.reset();
+                for k in start..end {
+                    accumulate_one(samples, k, settings, &quad, grid, task)?;
+                }
+                Ok::<(), ContactError>(())
+            })?;
+        for task in &tasks[..m] {
+            total.add(&task.acc);
+        }
+        c0 += m;
+    }
+    // The bins hold depth x width (m²): divide by the bin width.
+    let inv_ds = 1.0 / grid.ds;
+    for d in &mut total.depth {
+        *d *= inv_ds;
+    }
+    Ok(total)
+}
+
+/// Add sample `k` to `task` (validated input).
+#[inline]
+fn accumulate_one(
+    samples: &WearSamples<'_>,
+    k: usize,
+    set: &WearSettings,
+    quad: &Quadrature,
+    grid: &ProfileGrid,
+    task: &mut Task,
+) -> Result<()> {
+    if samples.normal_force[k] == 0.0 {
+        return Ok(());
+    }
+    let s = samples.sample(k);
+    let p = problem(&s, set).map_err(|e| at_index(e, k))?;
+    let t = patch_into(&p, s.speed, set, quad, &mut task.scratch)?;
+    let dt = samples.duration[k];
+    let radius = samples.radius[k];
+    let circumference = 2.0 * PI * radius;
+    let rolled = s.speed * dt; // tread length passing the contact during dt, m
+    let fraction = rolled / circumference; // of the circumference
+    let ny = set.grid.ny;
+    let dy = 2.0 * p.b / ny as f64;
+    let sign = samples.lateral_sign[k];
+    let sc = samples.position[k];
+    let acc = &mut task.acc;
+    let mut off = 0.0;
+    for (j, &d) in task.scratch.depth.iter().enumerate() {
+        if d == 0.0 {
+            continue;
+        }
+        let y = p.b * (-1.0 + (2 * j + 1) as f64 / ny as f64);
+        let centre = sc + sign * y;
+        // Mean depth increment x strip width, m².
+        let amount = d * fraction * dy;
+        off += deposit(
+            &mut acc.depth,
+            grid,
+            centre - 0.5 * dy,
+            centre + 0.5 * dy,
+            amount,
+        );
+    }
+    acc.off_grid_volume += off * circumference;
+    acc.volume += t.volume_rate * rolled;
+    acc.work += t.energy * rolled;
+    acc.energy_time += t.energy * dt;
+    acc.contact_time += dt;
+    acc.contacts += 1;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings(law: WearLaw, nx: usize, ny: usize) -> WearSettings {
+        WearSettings {
+            law,
+            hardness: WHEEL_HARDNESS,
+            mu: 0.3,
+            shear_modulus: 8.2e10,
+            poisson: 0.28,
+            bound: TractionBound::Parabolic,
+            grid: Grid { nx, ny },
+        }
+    }
+
+    fn sample(xi: f64) -> PatchSample {
+        PatchSample {
+            a: 6e-3,
+            b: 4e-3,
+            normal_force: 7e4,
+            xi,
+            eta: 0.0,
+            phi: 0.0,
+            speed: 83.3,
+        }
+    }
+
+    #[test]
+    fn map_regions() {
+        let m = JendelMap::paper();
+        let h = WHEEL_HARDNESS;
+        assert_eq!(m.coefficient(0.81 * h, 0.0, h), 350e-4);
+        assert_eq!(m.coefficient(0.8 * h, 0.1, h), 5.5e-4);
+        assert_eq!(m.coefficient(0.5 * h, 0.2, h), 35e-4);
+        assert_eq!(m.coefficient(0.5 * h, 0.7, h), 35e-4);
+        assert_eq!(m.coefficient(0.5 * h, -0.71, h), 5.5e-4);
+        assert!(JendelMap::lower().k.iter().zip(&m.k).all(|(l, p)| l <= p));
+        assert!(JendelMap::upper().k.iter().zip(&m.k).all(|(u, p)| u >= p));
+    }
+
+    #[test]
+    fn archard_in_full_sliding() {
+        let k = 1e-3;
+        let set = settings(WearLaw::Archard(JendelMap::constant(k)), 40, 40);
+        let s = sample(0.1);
+        let w = patch_wear(&s, &set).unwrap();
+        let expect = k * s.normal_force * s.xi * 2.0 * s.a / set.hardness;
+        assert!(
+            (w.volume / expect - 1.0).abs() < 0.01,
+            "{} {}",
+            w.volume,
+            expect
+        );
+        let sum: f64 = w.depth.iter().sum::<f64>() * w.dy;
+        assert!((sum - w.volume_rate).abs() <= 1e-12 * sum);
+    }
+
+    #[test]
+    fn partial_slip_converges_with_the_grid() {
+        // The typical tread contact in partial slip, constant K: 20 x 20 within 1 % of
+        // 160 x 160, for both traction bounds.
+        let law = WearLaw::Archard(JendelMap::constant(5.5e-4));
+        for bound in [TractionBound::Parabolic, TractionBound::Elliptic] {
+            for s in [sample(3e-4), sample(1e-3), sample(3e-3)] {
+                let vol = |g: usize| {
+                    let set = WearSettings {
+                        bound,
+                        ..settings(law, g, g)
+                    };
+                    patch_wear(&s, &set).unwrap().volume
+                };
+                let (v20, v160) = (vol(20), vol(160));
+                assert!(
+                    (v20 / v160 - 1.0).abs() < 0.01,
+                    "{bound:?} {} {v20} {v160}",
+                    s.xi
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn t_gamma_volume() {
+        let set = settings(WearLaw::TGamma, 20, 20);
+        let s = sample(0.1);
+        let w = patch_wear(&s, &set).unwrap();
+        let area = PI * s.a * s.b * 1e6;
+        let expect = usfd_wear_rate(w.energy / area) * area * 1e-9 / STEEL_DENSITY;
+        assert!((w.volume_rate / expect - 1.0).abs() < 1e-12);
+        let sum: f64 = w.depth.iter().sum::<f64>() * w.dy;
+        assert!((sum / w.volume_rate - 1.0).abs() < 1e-12);
+        let zero = patch_wear(&sample(0.0), &set).unwrap();
+        assert_eq!(zero.volume, 0.0);
+    }
+
+    #[test]
+    fn deposit_conserves() {
+        let g = ProfileGrid {
+            s0: 0.0,
+            ds: 1.0,
+            n: 10,
+        };
+        let mut sums = vec![0.0; 10];
+        let off = deposit(&mut sums, &g, 2.2, 2.9, 1.0);
+        assert_eq!(off, 0.0);
+        assert!((sums[2] - 3.0 / 7.0).abs() < 1e-12 && (sums[3] - 4.0 / 7.0).abs() < 1e-12);
+        let off = deposit(&mut sums, &g, -1.5, -0.5, 2.0);
+        assert!((off - 2.0).abs() < 1e-12);
+        let off = deposit(&mut sums, &g, 9.0, 10.0, 1.0);
+        assert!((off - 0.5).abs() < 1e-12);
+        assert!((sums.iter().sum::<f64>() - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn accumulate_conserves_and_names_bad_entries() {
+        let n = 3000;
+        let nf: Vec<f64> = (0..n).map(|k| if k % 7 == 0 { 0.0 } else { 7e4 }).collect();
+        let a: Vec<f64> = (0..n)
+            .map(|k| if k % 7 == 0 { 0.0 } else { 6e-3 })
+            .collect();
+        let b = a.iter().map(|x| x * 2.0 / 3.0).collect::<Vec<_>>();
+        let xi: Vec<f64> = (0..n).map(|k| 1e-3 * (k % 5) as f64).collect();
+        let z = vec![0.0; n];
+        let v = vec![83.3; n];
+        let pos: Vec<f64> = (0..n).map(|k| 1e-3 * (k % 11) as f64 - 5e-3).collect();
+        let r = vec![0.43; n];
+        let dt = vec![2e-3; n];
+        let sign = vec![1.0; n];
+        let samples = WearSamples {
+            normal_force: &nf,
+            a: &a,
+            b: &b,
+            xi: &xi,
+            eta: &z,
+            phi: &z,
+            speed: &v,
+            position: &pos,
+            radius: &r,
+            duration: &dt,
+            lateral_sign: &sign,
+        };
+        let set = settings(WearLaw::default(), 20, 20);
+        let g = ProfileGrid {
+            s0: -0.03,
+            ds: 5e-4,
+            n: 121,
+        };
+        let acc = wear_accumulate(&samples, &set, &g).unwrap();
+        let deposited: f64 = acc.depth.iter().sum::<f64>() * g.ds * 2.0 * PI * 0.43;
+        assert!(acc.volume > 0.0 && acc.off_grid_volume == 0.0);
+        assert!((deposited / acc.volume - 1.0).abs() < 1e-9);
+        assert_eq!(acc.contacts, n - n.div_ceil(7));
+        let again = wear_accumulate(&samples, &set, &g).unwrap();
+        assert_eq!(acc, again);
+
+        let mut bad = xi.clone();
+        bad[1234] = f64::NAN;
+        let err = wear_accumulate(
+            &WearSamples {
+                xi: &bad,
+                ..samples
+            },
+            &set,
+            &g,
+        )
+        .unwrap_err();
+        assert!(matches!(
+            err,
+            ContactError::InvalidBatchEntry {
+                name: "xi",
+                index: 1234,
+                ..
+            }
+        ));
+        let mut bad = a.clone();
+        bad[8] = 0.0; // in contact (8 % 7 != 0) but no patch
+        let err = wear_accumulate(&WearSamples { a: &bad, ..samples }, &set, &g).unwrap_err();
+        assert!(matches!(
+            err,
+            ContactError::InvalidBatchEntry {
+                name: "a",
+                index: 8,
+                ..
+            }
+        ));
+        let err = wear_accumulate(
+            &WearSamples {
+                radius: &r[..10],
+                ..samples
+            },
+            &set,
+            &g,
+        )
+        .unwrap_err();
+        assert!(matches!(
+            err,
+            ContactError::LengthMismatch { name: "radius", .. }
+        ));
+    }
+}

@@ -1,0 +1,541 @@
+"""The re-profiling cycle: wear the wheels of both cars over the line, step by step.
+
+Each mileage step (1500 km by default) runs every car on every track case (the paper's
+Table 1: six cases, each a tangent, a transition and a curve, weighted by its share of
+the line) with the current wheel profile and the line's irregularities, computes the wear
+of every recorded contact (Archard with Jendel's map, Rust), averages it over the car's
+wheels (left and right curves are equally frequent, so both wheels of an axle wear
+alike), scales it from the simulated distance to the step's mileage with the case
+weights, removes it from the profile along its normal, smooths the result and checks the
+flange. The steps repeat until the re-profiling mileage (210,000 km) or an invalid
+profile.
+
+The (car, case) runs of a step are independent and go through a standard
+:class:`concurrent.futures.Executor` (a process pool on the local cores by default; any
+executor with the same interface, e.g. a distributed one, can be passed in). Every step
+is checkpointed; a run started again with the same configuration and output folder
+resumes from its last step and ends with the same result.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor, ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from railwear import profiles, track, vehicle, wear
+from railwear.errors import InvalidArgumentError, ProfileError, RailwearError
+from railwear.profiles import Profile
+
+__all__ = [
+    "CycleConfig",
+    "CycleResult",
+    "StepResult",
+    "run_cycle",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+#: EN 15313 limits of the flange for running above 200 km/h (m): Sd between 22 and 33 mm
+#: (new S1002: 32.5), Sh at most 36 mm, qR at least 6.5 mm.
+FLANGE_LIMITS = {"sd_min": 0.022, "sh_max": 0.036, "qr_min": 0.0065}
+#: Most profile updates a cycle takes (a guard when ``max_step_depth`` shortens steps).
+MAX_STEPS = 10_000
+
+
+@dataclass(frozen=True)
+class CycleConfig:
+    """Configuration of a re-profiling cycle (SI units; distances in m).
+
+    Attributes
+    ----------
+    cars
+        Car presets to wear (``"motor"``, ``"unpowered"``).
+    total_distance
+        Re-profiling mileage, m (paper: about 210,000 km).
+    step_distance
+        Mileage between profile updates, m (paper: 1500 km).
+    max_step_depth
+        If set, a step is shortened so that no point wears deeper than this, m.
+    speed
+        Running speed, m/s (paper: 300 km/h).
+    spectrum
+        Irregularity spectrum: ``"german-low"``, ``"german-high"`` or ``"china"``.
+    seed
+        Seed of the irregularities (the same on every case, as in the paper).
+    case_length
+        If set, each track case is shortened to this length, m (for quick runs); the
+        case weights are kept.
+    wear_map
+        Jendel coefficients: ``"paper"`` (the medians), ``"lower"`` or ``"upper"``.
+    smoothing
+        Cut-off wavelength of the Gaussian filter applied to each step's wear depth, m
+        (assumption: a few millimetres removes the sampling noise of the contact
+        positions without flattening the wear band; ../shared/design/HARD-PARTS.md).
+    output_rate
+        Contact samples per second for the wear model, Hz.
+    grid_step
+        Spacing of the wear-depth grid along the wheel profile's arc length, m.
+
+    """
+
+    cars: tuple[str, ...] = ("motor", "unpowered")
+    total_distance: float = 210_000e3
+    step_distance: float = 1500e3
+    max_step_depth: float | None = None
+    speed: float = 300 / 3.6
+    spectrum: str = "german-low"
+    seed: int = 1
+    case_length: float | None = None
+    wear_map: str = "paper"
+    smoothing: float = 0.004
+    output_rate: float = vehicle.DEFAULT_OUTPUT_RATE
+    grid_step: float = 2.5e-4
+
+    @classmethod
+    def paper(cls) -> CycleConfig:
+        """Return the paper's cycle: both cars, 210,000 km in steps of 1500 km, 300 km/h."""
+        return cls()
+
+    @classmethod
+    def quick(cls) -> CycleConfig:
+        """Return a smoke test: three steps of 1500 km on cases shortened to 400 m."""
+        return cls(total_distance=3 * 1500e3, case_length=400.0)
+
+    def validate(self) -> None:
+        """Raise :class:`InvalidArgumentError` naming the first bad field."""
+        for name in ("total_distance", "step_distance", "speed", "smoothing", "output_rate"):
+            v = getattr(self, name)
+            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
+                raise InvalidArgumentError(f"`{name}` must be > 0, got {v!r}", argument=name)
+        if not self.cars or any(c not in ("motor", "unpowered") for c in self.cars):
+            raise InvalidArgumentError(f"unknown car in {self.cars!r}", argument="cars")
+        if self.spectrum not in _SPECTRA:
+            raise InvalidArgumentError(
+                f"`spectrum` must be one of {sorted(_SPECTRA)}", argument="spectrum"
+            )
+        if self.wear_map not in ("paper", "lower", "upper"):
+            raise InvalidArgumentError(
+                "`wear_map` must be paper, lower or upper", argument="wear_map"
+            )
+        if self.case_length is not None and not self.case_length > 100.0:
+            raise InvalidArgumentError("`case_length` must be > 100 m", argument="case_length")
+
+
+_SPECTRA: dict[str, Callable[[], track.IrregularitySpectrum]] = {
+    "german-low": lambda: track.german_high_speed("low"),
+    "german-high": lambda: track.german_high_speed("high"),
+    "china": track.china_ballastless,
+}
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What one mileage step produced for one car.
+
+    Attributes
+    ----------
+    mileage
+        Mileage at the end of the step, m.
+    depth
+        Wear depth of the step over the arc-length grid, m (smoothed, as applied).
+    energy
+        Mean contact patch energy of the leading wheelset per case, N (Eq. 4).
+    gear
+        Motor car: per-case gear statistics averaged over the drives (mesh force std,
+        DTE std, contact-stress std, max contact stress); empty for the unpowered car.
+    case_depth
+        Wear depth per metre of running on each case (shape (cases, grid)), m/m, before
+        weighting and smoothing.
+
+    """
+
+    mileage: float
+    depth: FloatArray
+    energy: FloatArray
+    gear: dict[str, FloatArray] = field(default_factory=dict)
+    case_depth: FloatArray | None = None
+
+
+@dataclass
+class CycleResult:
+    """A cycle's results: profiles, wear and indices per step, per car."""
+
+    config: CycleConfig
+    grid: FloatArray
+    cases: tuple[str, ...]
+    mileage: dict[str, list[float]]
+    profiles: dict[str, list[Profile]]
+    steps: dict[str, list[StepResult]]
+    stopped: str = ""
+
+    def total_depth(self, car: str) -> FloatArray:
+        """Accumulated wear depth of ``car`` after each step (shape (steps, grid)), m."""
+        d = np.array([s.depth for s in self.steps[car]])
+        return np.cumsum(d, axis=0) if d.size else np.zeros((0, self.grid.size))
+
+
+def _case_run(task: dict[str, object]) -> dict[str, object]:
+    """Run one (car, case) and compute its wear.
+
+    A top-level function, so that a process pool can send it elsewhere; everything in
+    and out is plain data.
+    """
+    cfg = CycleConfig(**task["config"])  # type: ignore[arg-type]
+    car = vehicle.Car.preset(str(task["car"]))
+    case = track.TrackCase(**task["case"])  # type: ignore[arg-type]
+    wheel = Profile(np.asarray(task["wheel_y"]), np.asarray(task["wheel_z"]), "wheel", "worn")
+    spectrum = _SPECTRA[cfg.spectrum]()
+    irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=cfg.seed)
+    r = vehicle.simulate(
+        car, case, wheel, None, speed=cfg.speed, irregularities=irr, output_rate=cfg.output_rate
+    )
+    # Wear counts over the run after the irregularities have faded in.
+    settle = vehicle.CAR_HALF_LENGTH + vehicle.IRREGULARITY_FADE
+    keep = r.position > settle
+    distance = float(r.position[keep][-1] - r.position[keep][0])
+    grid = np.asarray(task["grid"])
+    # The patch's lateral axis lies along the profile's tangent: contacts and strips are
+    # placed by arc length along the current profile.
+    s_contact = np.interp(r.wheel_y[keep], wheel.y, wheel.arc_length)
+    dt_sample = float(r.time[1] - r.time[0])
+    wheels = r.normal.shape[1]
+    w = wear.accumulate(
+        r.normal[keep],
+        r.a[keep],
+        r.b[keep],
+        r.xi[keep],
+        r.eta[keep],
+        r.phi[keep],
+        s_contact,
+        r.radius[keep],
+        r.speed,
+        dt=dt_sample,
+        grid=(float(grid[0]), float(grid[1] - grid[0]), grid.size),
+        lateral_sign=wear.wheel_lateral_sign(wheels),
+        law=getattr(wear.JendelMap, cfg.wear_map)(),
+    )
+    # Contact patch energy (Eq. 4) of the leading wheelset, both wheels and contacts,
+    # time-averaged while in contact.
+    e = np.abs(r.fx * r.xi) + np.abs(r.fy * r.eta) + np.abs(r.mz * r.phi)
+    lead = e[keep][:, :2, :].sum(axis=2)
+    gear: dict[str, float] = {}
+    if r.gear_statistics["mesh_force_std"].size:
+        g = r.gear_statistics
+        gear = {
+            "mesh_force_std": float(g["mesh_force_std"].mean()),
+            "dte_std": float(g["dte_std"].mean()),
+            "stress_std": float(g["stress_hertz_std"].mean()),
+            "stress_max": float(g["stress_hertz_max"].max()),
+        }
+    return {
+        # Per metre of running, averaged over the car's wheels.
+        "depth_per_m": np.asarray(w.depth) / (distance * wheels),
+        "energy_leading": float(lead.mean()),
+        "gear": gear,
+    }
+
+
+def _cases(cfg: CycleConfig) -> tuple[track.TrackCase, ...]:
+    """Return the paper's cases, shortened to ``case_length`` when set.
+
+    A case is never shortened below its transitions plus 100 m of curve.
+    """
+    cases = track.paper_cases()
+    if cfg.case_length is None:
+        return cases
+    out = []
+    for c in cases:
+        floor = c.transition_length + c.exit_transition_length + 100.0
+        length = max(cfg.case_length, floor)
+        out.append(c.shortened(length) if c.length > length else c)
+    return tuple(out)
+
+
+def _grid(profile: Profile, step: float) -> FloatArray:
+    total = float(profile.arc_length[-1])
+    n = int(total / step) + 1
+    return np.arange(n) * step
+
+
+def _smoothed(depth: FloatArray, ds: float, length: float) -> FloatArray:
+    """Return the depth filtered by the ISO 16610-21 Gaussian of cut-off ``length``.
+
+    The wear, not the profile, is smoothed: filtering the profile itself at every step
+    would shift its curved parts, the flange root most, step after step.
+    """
+    alpha = math.sqrt(math.log(2.0) / math.pi)
+    m = max(1, math.ceil(length / ds))
+    x = np.arange(-m, m + 1) * ds
+    w = np.exp(-np.pi * (x / (alpha * length)) ** 2)
+    w /= w.sum()
+    out = np.convolve(depth, w, mode="same")
+    return np.maximum(out, 0.0)
+
+
+def _flange_check(profile: Profile) -> str:
+    """Empty if the flange is within the EN 15313 limits, else what is beyond."""
+    try:
+        sh, sd, qr = profile.flange_dimensions()
+    except ProfileError as exc:
+        return str(exc)
+    problems = []
+    if sd < FLANGE_LIMITS["sd_min"]:
+        problems.append(f"flange thickness Sd = {sd * 1e3:.2f} mm below 22 mm")
+    if sh > FLANGE_LIMITS["sh_max"]:
+        problems.append(f"flange height Sh = {sh * 1e3:.2f} mm above 36 mm")
+    if qr < FLANGE_LIMITS["qr_min"]:
+        problems.append(f"flange slope qR = {qr * 1e3:.2f} mm below 6.5 mm")
+    return "; ".join(problems)
+
+
+class _Progress:
+    """A one-line progress bar on stderr (no dependency)."""
+
+    def __init__(self, total: int, label: str, enabled: bool) -> None:
+        self.total, self.label, self.enabled = total, label, enabled
+        self.start = time.monotonic()
+
+    def update(self, done: int, note: str = "") -> None:
+        if not self.enabled:
+            return
+        frac = done / max(self.total, 1)
+        elapsed = time.monotonic() - self.start
+        eta = elapsed / frac - elapsed if frac > 0 else float("nan")
+        bar = "#" * int(30 * frac)
+        sys.stderr.write(
+            f"\r{self.label} [{bar:<30}] {done}/{self.total} "
+            f"{elapsed:6.0f} s, {eta:5.0f} s left {note:<40}"
+        )
+        sys.stderr.flush()
+        if done >= self.total:
+            sys.stderr.write("\n")
+
+
+def run_cycle(
+    config: CycleConfig | None = None,
+    out: str | os.PathLike[str] | None = None,
+    *,
+    wheel: Profile | None = None,
+    executor: Executor | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+    max_new_steps: int | None = None,
+) -> CycleResult:
+    """Run the re-profiling cycle, checkpointing every step into ``out``.
+
+    Parameters
+    ----------
+    config
+        The cycle; :meth:`CycleConfig.paper` by default.
+    out
+        Folder for the checkpoint and results (``cycle.nc``); none when None (no
+        checkpoint, no file).
+    wheel
+        New wheel profile; S1002 by default.
+    executor
+        Where the (car, case) runs of a step go; a process pool of ``workers`` (default:
+        the number of cores) when None.
+    workers
+        Size of the default process pool.
+    progress
+        Show a progress bar on stderr.
+    max_new_steps
+        Stop after this many steps in this call (the checkpoint lets a later call go on).
+
+    Returns
+    -------
+    CycleResult
+
+    Raises
+    ------
+    InvalidArgumentError
+        A bad configuration field, named.
+    SimulationError
+        A run failed (with the car, case and mileage added to the message).
+
+    """
+    cfg = CycleConfig.paper() if config is None else config
+    cfg.validate()
+    new = profiles.load("S1002") if wheel is None else wheel
+    cases = _cases(cfg)
+    grid = _grid(new, cfg.grid_step)
+    result = CycleResult(
+        config=cfg,
+        grid=grid,
+        cases=tuple(c.name for c in cases),
+        mileage={car: [0.0] for car in cfg.cars},
+        profiles={car: [new] for car in cfg.cars},
+        steps={car: [] for car in cfg.cars},
+    )
+    folder = None if out is None else Path(out)
+    if folder is not None:
+        folder.mkdir(parents=True, exist_ok=True)
+        _resume(folder, result)
+    own = executor is None
+    pool = ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
+    km = round(cfg.total_distance / 1e3)
+    bar = _Progress(km, "railwear cycle (km)", progress)
+
+    def reached() -> int:
+        return round(min(result.mileage[c][-1] for c in cfg.cars) / 1e3)
+
+    new_steps = 0
+    try:
+        bar.update(reached())
+        while not result.stopped and reached() < km:
+            if max_new_steps is not None and new_steps >= max_new_steps:
+                break
+            new_steps += 1
+            if len(result.steps[cfg.cars[0]]) >= MAX_STEPS:
+                result.stopped = f"stopped after {MAX_STEPS} steps"
+                break
+            _one_step(cfg, cases, grid, result, pool)
+            if folder is not None:
+                _checkpoint(folder, result)
+            worst = max(float(result.total_depth(c)[-1].max()) for c in cfg.cars)
+            bar.update(reached(), f"max depth {worst * 1e3:.3f} mm")
+    finally:
+        if own:
+            pool.shutdown()
+    if folder is not None:
+        from railwear import results
+
+        results.write(result, folder / "cycle.nc")
+    return result
+
+
+def _one_step(
+    cfg: CycleConfig,
+    cases: Sequence[track.TrackCase],
+    grid: FloatArray,
+    result: CycleResult,
+    pool: Executor,
+) -> None:
+    conf = asdict(cfg)
+    conf["cars"] = list(cfg.cars)
+    jobs = {}
+    for car in cfg.cars:
+        prof = result.profiles[car][-1]
+        for case in cases:
+            task = {
+                "config": conf,
+                "car": car,
+                "case": asdict(case),
+                "wheel_y": np.asarray(prof.y),
+                "wheel_z": np.asarray(prof.z),
+                "grid": grid,
+            }
+            jobs[(car, case.name)] = pool.submit(_case_run, task)
+    outputs = {}
+    for key, fut in jobs.items():
+        try:
+            outputs[key] = fut.result()
+        except RailwearError as exc:
+            car, name = key
+            mileage = result.mileage[car][-1]
+            raise type(exc)(
+                f"{car} car on {name} at {mileage / 1e3:.0f} km: {exc}", **_error_attrs(exc)
+            ) from exc
+    for car in cfg.cars:
+        start = result.mileage[car][-1]
+        distance = min(cfg.step_distance, cfg.total_distance - start)
+        per_m = sum(c.weight * outputs[(car, c.name)]["depth_per_m"] for c in cases)
+        if cfg.max_step_depth is not None and per_m.max() > 0:
+            distance = min(distance, cfg.max_step_depth / float(per_m.max()))
+        depth = _smoothed(per_m * distance, float(grid[1] - grid[0]), cfg.smoothing)
+        prof = result.profiles[car][-1]
+        try:
+            worn = prof.worn(grid, depth)
+        except ProfileError as exc:
+            result.stopped = (
+                f"{car} car at {(start + distance) / 1e3:.0f} km: the worn profile is invalid "
+                f"({exc})"
+            )
+            return
+        energy = np.array([outputs[(car, c.name)]["energy_leading"] for c in cases])
+        gear_keys = outputs[(car, cases[0].name)]["gear"].keys()
+        gear = {k: np.array([outputs[(car, c.name)]["gear"][k] for c in cases]) for k in gear_keys}
+        case_depth = np.array([outputs[(car, c.name)]["depth_per_m"] for c in cases])
+        result.steps[car].append(StepResult(start + distance, depth, energy, gear, case_depth))
+        result.mileage[car].append(start + distance)
+        result.profiles[car].append(worn)
+        problem = _flange_check(worn)
+        if problem and not result.stopped:
+            result.stopped = f"{car} car at {(start + distance) / 1e3:.0f} km: {problem}"
+
+
+def _error_attrs(exc: RailwearError) -> dict[str, object]:
+    return {k: getattr(exc, k) for k in ("time", "index") if hasattr(exc, k)}
+
+
+def _checkpoint(folder: Path, result: CycleResult) -> None:
+    """Write the state after a step atomically (temporary file, then rename)."""
+    data: dict[str, np.ndarray] = {"config": np.array(json.dumps(asdict(result.config)))}
+    for car in result.config.cars:
+        data[f"{car}/mileage"] = np.array(result.mileage[car])
+        # Worn profiles are resampled by the smoothing filter: point counts differ.
+        for i, p in enumerate(result.profiles[car]):
+            data[f"{car}/profile/{i}/y"] = np.asarray(p.y)
+            data[f"{car}/profile/{i}/z"] = np.asarray(p.z)
+        steps = result.steps[car]
+        data[f"{car}/depth"] = np.array([s.depth for s in steps]).reshape(len(steps), -1)
+        data[f"{car}/energy"] = np.array([s.energy for s in steps]).reshape(len(steps), -1)
+        if steps:
+            data[f"{car}/case_depth"] = np.array([s.case_depth for s in steps])
+        for k in steps[0].gear if steps else ():
+            data[f"{car}/gear/{k}"] = np.array([s.gear[k] for s in steps])
+    data["stopped"] = np.array(result.stopped)
+    tmp = folder / "checkpoint.tmp.npz"
+    np.savez(tmp, **data)
+    os.replace(tmp, folder / "checkpoint.npz")
+
+
+def _resume(folder: Path, result: CycleResult) -> None:
+    """Load the checkpoint in ``folder`` if it belongs to the same configuration."""
+    path = folder / "checkpoint.npz"
+    if not path.exists():
+        return
+    with np.load(path) as d:
+        if json.loads(str(d["config"])) != json.loads(json.dumps(asdict(result.config))):
+            raise InvalidArgumentError(
+                f"{path} belongs to another configuration: use another --out or delete it",
+                argument="out",
+            )
+        new = result.profiles[result.config.cars[0]][0]
+        for car in result.config.cars:
+            result.mileage[car] = [float(v) for v in d[f"{car}/mileage"]]
+            n = len(result.mileage[car])
+            result.profiles[car] = [new] + [
+                Profile(
+                    d[f"{car}/profile/{i}/y"],
+                    d[f"{car}/profile/{i}/z"],
+                    "wheel",
+                    new.name,
+                    "worn (from the checkpoint)",
+                )
+                for i in range(1, n)
+            ]
+            gear_keys = [k.split("/")[-1] for k in d.files if k.startswith(f"{car}/gear/")]
+            depth, energy = d[f"{car}/depth"], d[f"{car}/energy"]
+            cd = d[f"{car}/case_depth"] if f"{car}/case_depth" in d.files else None
+            result.steps[car] = [
+                StepResult(
+                    result.mileage[car][i + 1],
+                    depth[i],
+                    energy[i],
+                    {k: d[f"{car}/gear/{k}"][i] for k in gear_keys},
+                    None if cd is None else cd[i],
+                )
+                for i in range(depth.shape[0])
+            ]
+        result.stopped = str(d["stopped"])

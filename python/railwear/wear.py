@@ -1,0 +1,526 @@
+"""Wheel wear: the wear of each contact patch and its accumulation on the wheel profile.
+
+The kernels run in Rust (``railwear_contact::wear``), the batch in parallel without the
+GIL. The model is the paper's (../shared/paper/METHOD.md, section Wear):
+
+- Archard, Eq. 1: ``V_w = K N D / H``; locally, Eq. 2, the depth removed from the
+  material crossing a length ``dx`` of the patch is ``dz = K p |v_s| dx / (H V)``, with
+  ``|v_s|`` the slip velocity (m/s), ``V`` the rolling speed and
+  ``p = 3N/(2 pi a b) sqrt(1 - x**2/a**2 - y**2/b**2)`` the Hertz pressure. ``K`` comes
+  from Jendel's wear map (:class:`JendelMap`). Summed along a strip, ``dz`` is the depth
+  one passage through the patch removes at the strip's lateral position. On FASTSIM's
+  grid each cell's slip displacement meets the pressure averaged over the part of the
+  cell that slides, and FASTSIM's recursion is continued to the trailing edge: sampling
+  the pressure at the cell centres converges slowly in partial slip (26 % low on
+  20 x 20 for the typical tread contact at ``xi = 1e-3``; this scheme: under 1 %). The
+  pressure is scaled to integrate to exactly ``N`` on the grid.
+- Alternatively the USFD T-gamma function (``law="t-gamma"``, :func:`usfd_wear_rate`) of
+  the whole patch, spread over the strips in proportion to their frictional work.
+- Contact patch energy, Eq. 4: ``E = |Fx xi| + |Fy eta| + |Mz phi|`` (N; magnitudes of
+  the paper's products, which are negative with Kalker's sign convention).
+
+On the wheel (../shared/design/HARD-PARTS.md, section 3): strip ``j`` of a sample sits at
+``s = s_c + lateral_sign * y_j`` on the profile; during the sample's duration ``dt`` a
+tread length ``V dt`` passes the contact, the fraction ``V dt / (2 pi R)`` of the
+circumference, so the circumferential mean depth grows by the passage depth times that
+fraction. The increments are deposited on a uniform grid of the profile coordinate by
+exact overlap of each strip's width with the grid bins.
+
+Units: SI (m, N, Pa, m/s, s); depths in m, volumes in m**3.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from railwear import _core
+from railwear._args import arrays as _arrays
+from railwear._args import finite_array as _finite_array
+from railwear._args import grid_size as _grid_size
+from railwear._args import scalar as _scalar
+from railwear.contact import DEFAULT_GRID, TractionBound
+from railwear.errors import InvalidArgumentError
+from railwear.materials import DRY_FRICTION, STEEL_POISSON, STEEL_SHEAR_MODULUS
+
+__all__ = [
+    "HARDNESS",
+    "STEEL_DENSITY",
+    "JendelMap",
+    "PatchWear",
+    "ProfileGrid",
+    "WearResult",
+    "accumulate",
+    "patch_wear",
+    "usfd_wear_rate",
+    "wheel_lateral_sign",
+]
+
+ArrayLike = npt.ArrayLike
+FloatArray = npt.NDArray[np.float64]
+
+#: Hardness of the wheel tread, Pa: 300 HB x 9.80665e6 Pa/HB = 2.94 GPa (defined once, in
+#: the Rust core). Assumption, the paper gives no H: ER8/ER9-class wheel steels
+#: (EN 13262) have 245 to 300 HB at the tread, 300 HB is taken for a high-speed wheel; the
+#: Brinell number (kgf/mm**2) is used as the indentation hardness, the usual convention
+#: for Archard's law (3 x yield stress would give about half as much for ER8). The map's
+#: K1 threshold ``p > 0.8 H`` uses the same H.
+HARDNESS: float = _core.WHEEL_HARDNESS
+#: Density of wheel steel, kg/m**3, for the USFD function (../shared/reference/README.md,
+#: "Wear functions").
+STEEL_DENSITY: float = _core.STEEL_DENSITY
+
+
+@dataclass(frozen=True)
+class JendelMap:
+    """Jendel's wear map: the Archard coefficient in four regions of (p, |v_s|).
+
+    ======  ==========================================
+    region  condition
+    ======  ==========================================
+    K1      ``p > pressure_ratio * H`` (any velocity)
+    K2      ``p <= pressure_ratio * H``, ``|v_s| < v1``
+    K3      ``p <= pressure_ratio * H``, ``v1 <= |v_s| <= v2``
+    K4      ``p <= pressure_ratio * H``, ``|v_s| > v2``
+    ======  ==========================================
+
+    Attributes
+    ----------
+    k
+        K1..K4, dimensionless.
+    pressure_ratio
+        K1 threshold as a fraction of the hardness (paper: 0.8).
+    v1, v2
+        Slip-velocity boundaries of K3, m/s (paper: 0.2 and 0.7).
+
+    """
+
+    k: tuple[float, float, float, float]
+    pressure_ratio: float = 0.8
+    v1: float = 0.2
+    v2: float = 0.7
+
+    @classmethod
+    def _preset(cls, name: str) -> JendelMap:
+        k, ratio, v1, v2 = _core.wear_map_preset(name)
+        return cls(k=tuple(float(x) for x in k), pressure_ratio=ratio, v1=v1, v2=v2)  # type: ignore[arg-type]
+
+    @classmethod
+    def paper(cls) -> JendelMap:
+        """Return the paper's map: each region's median, K = 350, 5.5, 35, 5.5 x 1e-4."""
+        return cls._preset("paper")
+
+    @classmethod
+    def lower(cls) -> JendelMap:
+        """Return the lower end of the paper's ranges, K = 300, 1, 30, 1 x 1e-4."""
+        return cls._preset("lower")
+
+    @classmethod
+    def upper(cls) -> JendelMap:
+        """Return the upper end of the paper's ranges, K = 400, 10, 40, 10 x 1e-4."""
+        return cls._preset("upper")
+
+    @classmethod
+    def constant(cls, k: float) -> JendelMap:
+        """Return a map with the same coefficient ``k`` in every region (plain Archard)."""
+        v = _scalar("k", k)
+        return cls(k=(v, v, v, v))
+
+    def _args(self) -> tuple[list[float], float, float, float]:
+        try:
+            k = [float(x) for x in self.k]
+        except (TypeError, ValueError) as exc:
+            raise InvalidArgumentError("`k` must be four numbers", argument="k") from exc
+        if len(k) != 4:
+            raise InvalidArgumentError("`k` must be four numbers (K1..K4)", argument="k")
+        return (
+            k,
+            _scalar("pressure_ratio", self.pressure_ratio),
+            _scalar("v1", self.v1),
+            _scalar("v2", self.v2),
+        )
+
+    def coefficient(
+        self, pressure: ArrayLike, slip_velocity: ArrayLike, hardness: float = HARDNESS
+    ) -> FloatArray | float:
+        """Return the wear coefficient K at ``pressure`` (Pa) and ``slip_velocity`` (m/s).
+
+        Parameters
+        ----------
+        pressure
+            Contact pressure, Pa.
+        slip_velocity
+            Slip velocity, m/s (its magnitude is used).
+        hardness
+            Hardness of the wheel, Pa.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            K (dimensionless), of the broadcast shape.
+
+        """
+        shape, (p, v) = _arrays(pressure=pressure, slip_velocity=slip_velocity)
+        out = _core.wear_coefficient(p, v, _scalar("hardness", hardness), *self._args())
+        return float(out[0]) if shape == () else out.reshape(shape)
+
+
+def usfd_wear_rate(t_gamma_per_area: ArrayLike) -> FloatArray | float:
+    """Return the USFD wear rate, ug/(m mm**2), at ``T gamma / A`` in N/mm**2.
+
+    ``5.3 x`` below 10.4, 55.0 from 10.4 to 77.2, ``61.9 x - 4778.7`` above (Lewis &
+    Dwyer-Joyce 2004; Braghin et al. 2006); discontinuous at 77.2 as published.
+    """
+    x = _finite_array("t_gamma_per_area", t_gamma_per_area)
+    out = _core.usfd_wear_rate(np.ascontiguousarray(x.ravel()))
+    return float(out[0]) if x.ndim == 0 else out.reshape(x.shape)
+
+
+Law = JendelMap | Literal["t-gamma"]
+
+
+def _law(law: Law | None) -> tuple[str, list[float], float, float, float]:
+    if law is None:
+        law = JendelMap.paper()
+    if isinstance(law, JendelMap):
+        return ("archard", *law._args())
+    if law == "t-gamma":
+        return ("t-gamma", [0.0] * 4, 0.8, 0.2, 0.7)
+    raise InvalidArgumentError(
+        f"`law` must be a JendelMap or 't-gamma', not {law!r}", argument="law"
+    )
+
+
+@dataclass(frozen=True)
+class PatchWear:
+    """Wear of one contact patch.
+
+    Attributes
+    ----------
+    y
+        Lateral strip centres in the contact frame, m (``-b`` to ``b``).
+    depth
+        Depth one passage through the patch removes, per strip, m.
+    volume
+        Wear volume of one passage (the wheel rolling the patch length ``2a``), m**3.
+    volume_rate
+        Wear volume per metre rolled, m**3/m (``sum(depth) * dy``).
+    energy
+        Contact patch energy, Eq. 4 (magnitudes), N.
+    fx, fy, mz
+        FASTSIM's creep forces (N) and spin moment (N m) on the wheel.
+
+    """
+
+    y: FloatArray
+    depth: FloatArray
+    volume: float
+    volume_rate: float
+    energy: float
+    fx: float
+    fy: float
+    mz: float
+
+
+def patch_wear(
+    a: float,
+    b: float,
+    normal_force: float,
+    creepages: tuple[float, float, float],
+    speed: float,
+    *,
+    law: Law | None = None,
+    hardness: float = HARDNESS,
+    mu: float = DRY_FRICTION,
+    shear_modulus: float = STEEL_SHEAR_MODULUS,
+    poisson: float = STEEL_POISSON,
+    nx: int = DEFAULT_GRID,
+    ny: int = DEFAULT_GRID,
+    traction_bound: TractionBound = "parabolic",
+) -> PatchWear:
+    """Wear of one contact patch from FASTSIM's cell fields.
+
+    Parameters
+    ----------
+    a, b
+        Semi-axes along the rolling direction and laterally, m.
+    normal_force
+        Normal force, N (> 0).
+    creepages
+        ``(xi, eta, phi)``: longitudinal, lateral (dimensionless), spin (rad/m).
+    speed
+        Rolling speed, m/s.
+    law
+        A :class:`JendelMap` (Archard; default :meth:`JendelMap.paper`) or ``"t-gamma"``.
+    hardness
+        Hardness of the wheel, Pa (default :data:`HARDNESS`, an assumption).
+    mu, shear_modulus, poisson
+        Friction coefficient and combined elastic constants (defaults of
+        :mod:`railwear.materials`).
+    nx, ny
+        FASTSIM grid: cells per strip and strips.
+    traction_bound
+        FASTSIM's traction bound (the wear uses the Hertz pressure either way).
+
+    Returns
+    -------
+    PatchWear
+
+    """
+    try:
+        xi, eta, phi = (float(c) for c in creepages)
+    except (TypeError, ValueError) as exc:
+        raise InvalidArgumentError(
+            "`creepages` must be three numbers (xi, eta, phi)", argument="creepages"
+        ) from exc
+    y, depth, volume, rate, energy, fx, fy, mz = _core.wear_patch(
+        _scalar("a", a),
+        _scalar("b", b),
+        _scalar("normal_force", normal_force),
+        xi,
+        eta,
+        phi,
+        _scalar("speed", speed),
+        _scalar("mu", mu),
+        _scalar("shear_modulus", shear_modulus),
+        _scalar("poisson", poisson),
+        _grid_size("nx", nx),
+        _grid_size("ny", ny),
+        traction_bound,
+        _scalar("hardness", hardness),
+        *_law(law),
+    )
+    return PatchWear(y, depth, volume, rate, energy, fx, fy, mz)
+
+
+@dataclass(frozen=True)
+class ProfileGrid:
+    """Uniform grid of the wheel-profile lateral coordinate: ``s0 + i ds``, ``i < n``.
+
+    Each point is the centre of a bin of width ``ds``; the deposited depth is the bin's
+    wear (depth x width) divided by ``ds``.
+
+    Attributes
+    ----------
+    s0
+        First point, m (the same coordinate as the contact positions ``wheel_y``).
+    ds
+        Spacing, m.
+    n
+        Number of points.
+
+    """
+
+    s0: float
+    ds: float
+    n: int
+
+    @classmethod
+    def spanning(cls, lo: float, hi: float, ds: float) -> ProfileGrid:
+        """Return the grid of spacing ``ds`` (m) from ``lo`` to at least ``hi`` (m)."""
+        lo, hi, ds = _scalar("lo", lo), _scalar("hi", hi), _scalar("ds", ds)
+        if not (np.isfinite(ds) and ds > 0):
+            raise InvalidArgumentError("`ds` must be > 0", argument="ds", value=ds)
+        if not (np.isfinite(lo) and np.isfinite(hi) and hi >= lo):
+            raise InvalidArgumentError("need finite lo <= hi", argument="hi", value=hi)
+        return cls(lo, ds, int(np.ceil((hi - lo) / ds - 1e-9)) + 1)
+
+    @property
+    def s(self) -> FloatArray:
+        """Grid points, m."""
+        return self.s0 + self.ds * np.arange(self.n)
+
+
+@dataclass(frozen=True)
+class WearResult:
+    """Wear accumulated over many samples.
+
+    Attributes
+    ----------
+    depth
+        Circumferentially averaged wear depth at each grid point, m.
+    volume
+        Total wear volume, m**3 (including any part that fell off the grid).
+    energy
+        Total frictional work of the patches, J: ``sum(E V dt)`` (Eq. 4's E, in N, is
+        the frictional power per unit rolling speed).
+    s
+        The grid points, m.
+    mean_energy
+        Time-weighted mean contact patch energy over the samples in contact, N (the
+        quantity of the paper's Fig. 8); 0 without contact.
+    contact_time
+        Time in contact, s (sum of ``dt`` over samples with ``normal > 0``).
+    off_grid_volume
+        Wear volume that fell outside the grid, m**3 (not in ``depth``).
+    contacts
+        Number of samples in contact.
+
+    """
+
+    depth: FloatArray
+    volume: float
+    energy: float
+    s: FloatArray
+    mean_energy: float
+    contact_time: float
+    off_grid_volume: float
+    contacts: int
+
+
+def wheel_lateral_sign(wheels: int) -> FloatArray:
+    """Return the orientation of the contact frame's y axis on each wheel's profile.
+
+    For :func:`railwear.vehicle.simulate` output (wheel ``2 w`` left, ``2 w + 1`` right;
+    profile coordinate ``wheel_y`` positive to the field side): the contact frame's
+    lateral axis is ``n x t``, which points to the left of the track, i.e. to the field
+    side on a left wheel (+1) and to the flange side on a right wheel (-1). Shape
+    ``(wheels, 1)``, broadcasting against the ``(n, wheels, 2)`` contact arrays.
+    """
+    w = _grid_size("wheels", wheels)
+    return np.where(np.arange(w) % 2 == 0, 1.0, -1.0).reshape(w, 1)
+
+
+def accumulate(
+    normal: ArrayLike,
+    a: ArrayLike,
+    b: ArrayLike,
+    xi: ArrayLike,
+    eta: ArrayLike,
+    phi: ArrayLike,
+    wheel_y: ArrayLike,
+    radius: ArrayLike,
+    speed: ArrayLike,
+    *,
+    dt: ArrayLike,
+    grid: ProfileGrid | tuple[float, float, int],
+    lateral_sign: ArrayLike = 1.0,
+    law: Law | None = None,
+    hardness: float = HARDNESS,
+    mu: float = DRY_FRICTION,
+    shear_modulus: float = STEEL_SHEAR_MODULUS,
+    poisson: float = STEEL_POISSON,
+    nx: int = DEFAULT_GRID,
+    ny: int = DEFAULT_GRID,
+    traction_bound: TractionBound = "parabolic",
+) -> WearResult:
+    """Accumulate the wear of many contact samples on the wheel profile.
+
+    The arrays are those :func:`railwear.vehicle.simulate` records (any shape, e.g.
+    ``(samples, wheels, 2)``; they broadcast against each other and are flattened).
+    Samples with ``normal == 0`` (no contact) contribute nothing.
+
+    Parameters
+    ----------
+    normal
+        Normal forces, N (>= 0).
+    a, b
+        Contact semi-axes along and across the rolling direction, m.
+    xi, eta, phi
+        Creepages: longitudinal, lateral (dimensionless), spin (rad/m).
+    wheel_y
+        Contact position on the wheel profile, m.
+    radius
+        Rolling radius, m.
+    speed
+        Rolling speed, m/s (a scalar for a run at constant speed).
+    dt
+        Duration each sample represents, s (the output interval of the run).
+    grid
+        The profile grid: a :class:`ProfileGrid` or ``(s0, ds, n)``.
+    lateral_sign
+        +1 or -1: orientation of the contact frame's y along the profile coordinate
+        (strip ``j`` at ``wheel_y + lateral_sign * y_j``); :func:`wheel_lateral_sign` gives it
+        for vehicle output.
+    law
+        A :class:`JendelMap` (default :meth:`JendelMap.paper`) or ``"t-gamma"``.
+    hardness, mu, shear_modulus, poisson, nx, ny, traction_bound
+        As for :func:`patch_wear`.
+
+    Returns
+    -------
+    WearResult
+
+    Raises
+    ------
+    InvalidArgumentError
+        A bad entry, naming the argument and the index of the first bad entry in the
+        flattened broadcast arrays.
+
+    """
+    g = _profile_grid(grid)
+    _, arrs = _arrays(
+        normal=normal,
+        a=a,
+        b=b,
+        xi=xi,
+        eta=eta,
+        phi=phi,
+        speed=speed,
+        wheel_y=wheel_y,
+        radius=radius,
+        dt=dt,
+        lateral_sign=lateral_sign,
+    )
+    try:
+        depth, totals = _core.wear_accumulate(
+            *arrs,
+            _scalar("mu", mu),
+            _scalar("shear_modulus", shear_modulus),
+            _scalar("poisson", poisson),
+            _grid_size("nx", nx),
+            _grid_size("ny", ny),
+            traction_bound,
+            _scalar("hardness", hardness),
+            *_law(law),
+            _scalar("s0", g.s0),
+            _scalar("ds", g.ds),
+            _profile_points(g.n),
+        )
+    except InvalidArgumentError as exc:
+        raise _renamed(exc) from None
+    t = totals["contact_time"]
+    return WearResult(
+        depth=depth,
+        volume=totals["volume"],
+        energy=totals["work"],
+        s=ProfileGrid(g.s0, g.ds, len(depth)).s,
+        mean_energy=totals["energy_time"] / t if t > 0 else 0.0,
+        contact_time=t,
+        off_grid_volume=totals["off_grid_volume"],
+        contacts=int(totals["contacts"]),
+    )
+
+
+#: The core's names of the arrays of :func:`accumulate` that this API names differently.
+_ACCUMULATE_NAMES = {"normal_force": "normal", "position": "wheel_y", "duration": "dt"}
+
+
+def _renamed(exc: InvalidArgumentError) -> InvalidArgumentError:
+    """Return ``exc`` with the core's argument name replaced by this API's name."""
+    name = _ACCUMULATE_NAMES.get(exc.argument or "")
+    if name is None:
+        return exc
+    message = str(exc).replace(f"`{exc.argument}`", f"`{name}`")
+    return InvalidArgumentError(message, argument=name, index=exc.index, value=exc.value)
+
+
+def _profile_grid(grid: object) -> ProfileGrid:
+    if isinstance(grid, ProfileGrid):
+        return grid
+    try:
+        s0, ds, n = grid  # type: ignore[misc]
+    except (TypeError, ValueError) as exc:
+        raise InvalidArgumentError(
+            "`grid` must be a ProfileGrid or a tuple (s0, ds, n)", argument="grid"
+        ) from exc
+    return ProfileGrid(s0, ds, n)
+
+
+def _profile_points(n: object) -> int:
+    if isinstance(n, bool) or not isinstance(n, int | np.integer):
+        raise InvalidArgumentError(f"grid `n` must be an integer, not {n!r}", argument="n")
+    return int(n)

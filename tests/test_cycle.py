@@ -1,0 +1,102 @@
+"""The re-profiling cycle's mechanics: steps, checkpoint and resume, results file."""
+
+import signal
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+from railwear import cycle, results
+from railwear.errors import InvalidArgumentError
+
+# One car, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m.
+SMALL = cycle.CycleConfig(cars=("unpowered",), total_distance=2 * 1500e3, case_length=200.0)
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    out = tmp_path_factory.mktemp("full")
+    with ThreadPoolExecutor(2) as pool:
+        r = cycle.run_cycle(SMALL, out, executor=pool, progress=False)
+    return r, out
+
+
+def test_steps_wear_the_profile_and_wear_grows(uninterrupted):
+    r, _ = uninterrupted
+    assert r.mileage["unpowered"] == [0.0, 1500e3, 3000e3]
+    total = r.total_depth("unpowered")
+    assert total.shape == (2, r.grid.size)
+    assert np.all(total[1] >= total[0]) and total[1].max() > total[0].max() > 0
+    # The wear sits on the tread (arc length of S1002 from its flange back: the taping
+    # line is about 104 mm along).
+    peak = r.grid[np.argmax(total[0])]
+    assert 0.07 < peak < 0.13
+    p0, p1 = r.profiles["unpowered"][:2]
+    assert p1.z_at(0.0) < p0.z_at(0.0)
+
+
+def test_results_file_holds_the_cycle(uninterrupted):
+    r, out = uninterrupted
+    f = results.read(out / "cycle.nc")
+    assert f["cars"] == ["unpowered"]
+    assert len(f["cases"]) == 6
+    np.testing.assert_allclose(f["wear_depth"][0, 1:], r.total_depth("unpowered"))
+    np.testing.assert_allclose(f["mileage"][0], r.mileage["unpowered"])
+    assert f["configuration"]["step_distance"] == SMALL.step_distance
+    assert "railwear" in f["software"]
+    assert np.isfinite(f["contact_energy"][0, 1:]).all()
+
+
+def test_resume_after_an_interruption_equals_the_uninterrupted_run(uninterrupted, tmp_path):
+    full, _ = uninterrupted
+    with ThreadPoolExecutor(2) as pool:
+        cycle.run_cycle(SMALL, tmp_path, executor=pool, progress=False, max_new_steps=1)
+        resumed = cycle.run_cycle(SMALL, tmp_path, executor=pool, progress=False)
+    np.testing.assert_array_equal(resumed.total_depth("unpowered"), full.total_depth("unpowered"))
+    np.testing.assert_array_equal(
+        resumed.profiles["unpowered"][-1].z, full.profiles["unpowered"][-1].z
+    )
+
+
+def test_resume_after_a_kill(uninterrupted, tmp_path):
+    full, _ = uninterrupted
+    script = (
+        "from railwear import cycle\n"
+        f"cfg = cycle.CycleConfig(cars=('unpowered',), total_distance={SMALL.total_distance},"
+        f" case_length={SMALL.case_length})\n"
+        f"cycle.run_cycle(cfg, r'{tmp_path}', workers=1, progress=False)\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", script])
+    deadline = time.monotonic() + 300
+    while not (tmp_path / "checkpoint.npz").exists():
+        assert proc.poll() is None, "the run ended before its first checkpoint"
+        assert time.monotonic() < deadline
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    with ThreadPoolExecutor(2) as pool:
+        resumed = cycle.run_cycle(SMALL, tmp_path, executor=pool, progress=False)
+    np.testing.assert_array_equal(resumed.total_depth("unpowered"), full.total_depth("unpowered"))
+
+
+def test_a_checkpoint_of_another_configuration_is_refused(uninterrupted):
+    _, out = uninterrupted
+    other = cycle.CycleConfig(cars=("unpowered",), total_distance=3 * 1500e3, case_length=200.0)
+    with pytest.raises(InvalidArgumentError) as info:
+        cycle.run_cycle(other, out, executor=ThreadPoolExecutor(1), progress=False)
+    assert info.value.argument == "out"
+
+
+def test_bad_configuration_names_the_field():
+    for bad, name in [
+        (cycle.CycleConfig(step_distance=-1.0), "step_distance"),
+        (cycle.CycleConfig(cars=("tram",)), "cars"),
+        (cycle.CycleConfig(spectrum="moon"), "spectrum"),
+        (cycle.CycleConfig(wear_map="guess"), "wear_map"),
+    ]:
+        with pytest.raises(InvalidArgumentError) as info:
+            bad.validate()
+        assert info.value.argument == name
