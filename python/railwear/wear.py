@@ -61,6 +61,8 @@ __all__ = [
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
+#: Which sliding velocity selects the wear map's region (see :func:`patch_wear`).
+RegimeVelocity = Literal["rigid", "local"]
 
 #: Hardness of the wheel tread, Pa: 300 HB x 9.80665e6 Pa/HB = 2.94 GPa (defined once, in
 #: the Rust core). Assumption, the paper gives no H: ER8/ER9-class wheel steels
@@ -240,6 +242,7 @@ def patch_wear(
     nx: int = DEFAULT_GRID,
     ny: int = DEFAULT_GRID,
     traction_bound: TractionBound = "parabolic",
+    regime_velocity: RegimeVelocity = "rigid",
 ) -> PatchWear:
     """Wear of one contact patch from FASTSIM's cell fields.
 
@@ -262,6 +265,13 @@ def patch_wear(
         :mod:`railwear.materials`).
     nx, ny
         FASTSIM grid: cells per strip and strips.
+    regime_velocity
+        The sliding velocity that selects the map's region: ``"rigid"`` (the default:
+        the surfaces' relative velocity ``V |(xi - phi y, eta + phi x)|`` at the cell, the
+        macroscopic sliding velocity of Jendel's pin-on-disc tests) or ``"local"``
+        (FASTSIM's local slip velocity ``V |s|``, which in the slip zone includes the
+        release of the elastic displacement, about 0.4 m/s at 300 km/h whatever the
+        creepage). The sliding distance is FASTSIM's slip either way.
     traction_bound
         FASTSIM's traction bound (the wear uses the Hertz pressure either way).
 
@@ -291,6 +301,7 @@ def patch_wear(
         _grid_size("ny", ny),
         traction_bound,
         _scalar("hardness", hardness),
+        regime_velocity,
         *_law(law),
     )
     return PatchWear(y, depth, volume, rate, energy, fx, fy, mz)
@@ -406,6 +417,7 @@ def accumulate(
     nx: int = DEFAULT_GRID,
     ny: int = DEFAULT_GRID,
     traction_bound: TractionBound = "parabolic",
+    regime_velocity: RegimeVelocity = "rigid",
 ) -> WearResult:
     """Accumulate the wear of many contact samples on the wheel profile.
 
@@ -437,7 +449,7 @@ def accumulate(
         for vehicle output.
     law
         A :class:`JendelMap` (default :meth:`JendelMap.paper`) or ``"t-gamma"``.
-    hardness, mu, shear_modulus, poisson, nx, ny, traction_bound
+    hardness, mu, shear_modulus, poisson, nx, ny, traction_bound, regime_velocity
         As for :func:`patch_wear`.
 
     Returns
@@ -475,6 +487,7 @@ def accumulate(
             _grid_size("ny", ny),
             traction_bound,
             _scalar("hardness", hardness),
+            regime_velocity,
             *_law(law),
             _scalar("s0", g.s0),
             _scalar("ds", g.ds),

@@ -244,6 +244,27 @@ pub struct WearSettings {
     pub bound: TractionBound,
     /// FASTSIM's grid.
     pub grid: Grid,
+    /// Which sliding velocity selects the wear map's region.
+    pub regime_velocity: RegimeVelocity,
+}
+
+/// The sliding velocity that selects the region of Jendel's map.
+///
+/// FASTSIM's slip in the slip zone includes the release of the elastic displacement as
+/// the traction follows its falling bound, `L dg/dx`, about `16 mu p0 / (3 C11 G)`
+/// (5e-3 at tread loads) near the trailing edge whatever the creepage: at 300 km/h a
+/// local slip velocity of about 0.4 m/s, in the map's K3 region (35e-4) even at
+/// creepages of 1e-4. Jendel's map comes from pin-on-disc tests whose axis is the
+/// macroscopic sliding velocity of the surfaces; [`RegimeVelocity::Rigid`] takes that,
+/// the rigid slip velocity `V |(xi - phi y, eta + phi x)|` at the cell, for the regime,
+/// and keeps FASTSIM's slip for the sliding distance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RegimeVelocity {
+    /// The rigid slip velocity at the cell (the surfaces' relative velocity).
+    #[default]
+    Rigid,
+    /// FASTSIM's local slip velocity `V |s|`.
+    Local,
 }
 
 impl WearSettings {
@@ -642,7 +663,13 @@ fn patch_into(
                 // Mean Hertz pressure (Pa) and slip velocity V |Δs| / ℓ over the sliding
                 // length ℓ (m/s).
                 let pressure = pj * mean;
-                let v_slip = speed * slip / sliding;
+                let v_slip = match set.regime_velocity {
+                    RegimeVelocity::Local => speed * slip / sliding,
+                    RegimeVelocity::Rigid => {
+                        let (x, y) = (quad.u[i] * aj, p.b * quad.v[j]);
+                        speed * (p.xi - p.phi * y).hypot(p.eta + p.phi * x)
+                    }
+                };
                 // Eq. 2 summed over the interval, before the division by H:
                 // K p |v_s| (ℓ / V) = K p |Δs| (Pa m), with the bound correction.
                 let work = pj * (mean * disp + l_slip * gj * corr).max(0.0);
@@ -695,7 +722,12 @@ fn patch_into(
                     quad.onset(u, du, f_prev, t - g)
                 };
                 let pj = p0 * sq;
-                let v_slip = speed * disp / (sliding * step); // m/s
+                let v_slip = match set.regime_velocity {
+                    RegimeVelocity::Local => speed * disp / (sliding * step), // m/s
+                    RegimeVelocity::Rigid => {
+                        speed * (p.xi - p.phi * y).hypot(p.eta + p.phi * u_mid * aj)
+                    }
+                };
                 let work = pj * (mean * disp + l_slip * gj * corr).max(0.0);
                 *depth_j += map.coefficient(pj * mean, v_slip, h) * work;
             } else {
@@ -1159,6 +1191,7 @@ mod tests {
             poisson: 0.28,
             bound: TractionBound::Parabolic,
             grid: Grid { nx, ny },
+            regime_velocity: RegimeVelocity::Rigid,
         }
     }
 

@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use railwear_contact::wear::{
     patch_wear, usfd_wear_rate as usfd, wear_accumulate as accumulate, JendelMap, PatchSample,
-    ProfileGrid, WearLaw, WearSamples, WearSettings, STEEL_DENSITY, WHEEL_HARDNESS,
+    ProfileGrid, RegimeVelocity, WearLaw, WearSamples, WearSettings, STEEL_DENSITY, WHEEL_HARDNESS,
 };
 use railwear_contact::{error::at_index, ContactError, Grid};
 
@@ -61,6 +61,7 @@ fn settings_from(
     ny: i64,
     traction_bound: &str,
     hardness: f64,
+    regime: &str,
     law: WearLaw,
 ) -> PyResult<WearSettings> {
     const GRID: &str = "grid size must lie in 1..=10000";
@@ -74,6 +75,17 @@ fn settings_from(
         poisson,
         bound: bound_from(py, traction_bound)?,
         grid,
+        regime_velocity: match regime {
+            "rigid" => RegimeVelocity::Rigid,
+            "local" => RegimeVelocity::Local,
+            other => {
+                return Err(argument_error(
+                    py,
+                    "regime_velocity",
+                    format!("regime_velocity must be 'rigid' or 'local', not {other:?}"),
+                ))
+            }
+        },
     };
     s.validate().map_err(|e| contact_error(py, e))?;
     Ok(s)
@@ -82,7 +94,7 @@ fn settings_from(
 /// Wear of one contact patch: (y, depth, volume, volume_rate, energy, fx, fy, mz).
 #[pyfunction]
 #[pyo3(signature = (a, b, normal_force, xi, eta, phi, speed, mu, shear_modulus, poisson, nx, ny,
-    traction_bound, hardness, law, k, pressure_ratio, v1, v2))]
+    traction_bound, hardness, regime, law, k, pressure_ratio, v1, v2))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn wear_patch<'py>(
     py: Python<'py>,
@@ -100,6 +112,7 @@ fn wear_patch<'py>(
     ny: i64,
     traction_bound: &str,
     hardness: f64,
+    regime: &str,
     law: &str,
     k: [f64; 4],
     pressure_ratio: f64,
@@ -116,6 +129,7 @@ fn wear_patch<'py>(
         ny,
         traction_bound,
         hardness,
+        regime,
         law,
     )?;
     let sample = PatchSample {
@@ -146,7 +160,7 @@ fn wear_patch<'py>(
 /// (depth, totals dict).
 #[pyfunction]
 #[pyo3(signature = (normal_force, a, b, xi, eta, phi, speed, position, radius, duration,
-    lateral_sign, mu, shear_modulus, poisson, nx, ny, traction_bound, hardness, law, k,
+    lateral_sign, mu, shear_modulus, poisson, nx, ny, traction_bound, hardness, regime, law, k,
     pressure_ratio, v1, v2, s0, ds, n))]
 #[allow(clippy::too_many_arguments)]
 fn wear_accumulate<'py>(
@@ -169,6 +183,7 @@ fn wear_accumulate<'py>(
     ny: i64,
     traction_bound: &str,
     hardness: f64,
+    regime: &str,
     law: &str,
     k: [f64; 4],
     pressure_ratio: f64,
@@ -188,6 +203,7 @@ fn wear_accumulate<'py>(
         ny,
         traction_bound,
         hardness,
+        regime,
         law,
     )?;
     let grid = ProfileGrid {
