@@ -44,6 +44,17 @@ def grid_size(name: str, n: object) -> int:
     return int(n)
 
 
+def creepages(value: object) -> tuple[float, float, float]:
+    """Return ``(xi, eta, phi)`` as floats, or raise InvalidArgumentError naming them."""
+    try:
+        xi, eta, phi = (float(c) for c in value)  # type: ignore[union-attr]
+    except (TypeError, ValueError) as exc:
+        raise InvalidArgumentError(
+            "`creepages` must be three numbers (xi, eta, phi)", argument="creepages"
+        ) from exc
+    return xi, eta, phi
+
+
 def finite_array(name: str, value: npt.ArrayLike) -> FloatArray:
     """Return ``value`` as a float64 array whose entries are all finite.
 

@@ -21,6 +21,7 @@ import numpy.typing as npt
 
 from railwear import _core
 from railwear._args import arrays as _arrays
+from railwear._args import creepages as _creepages
 from railwear._args import grid_size as _grid_size
 from railwear._args import scalar as _scalar
 from railwear._args import shaped as _out
@@ -264,12 +265,7 @@ def fastsim(
     FastsimResult
 
     """
-    try:
-        xi, eta, phi = (float(c) for c in creepages)
-    except (TypeError, ValueError) as exc:
-        raise InvalidArgumentError(
-            "`creepages` must be three numbers (xi, eta, phi)", argument="creepages"
-        ) from exc
+    xi, eta, phi = _creepages(creepages)
     fx, fy, mz, f = _core.fastsim(
         _scalar("a", a),
         _scalar("b", b),

@@ -39,6 +39,7 @@ import numpy.typing as npt
 
 from railwear import _core
 from railwear._args import arrays as _arrays
+from railwear._args import creepages as _creepages
 from railwear._args import finite_array as _finite_array
 from railwear._args import grid_size as _grid_size
 from railwear._args import scalar as _scalar
@@ -280,12 +281,7 @@ def patch_wear(
     PatchWear
 
     """
-    try:
-        xi, eta, phi = (float(c) for c in creepages)
-    except (TypeError, ValueError) as exc:
-        raise InvalidArgumentError(
-            "`creepages` must be three numbers (xi, eta, phi)", argument="creepages"
-        ) from exc
+    xi, eta, phi = _creepages(creepages)
     y, depth, volume, rate, energy, fx, fy, mz = _core.wear_patch(
         _scalar("a", a),
         _scalar("b", b),
