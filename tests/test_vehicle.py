@@ -109,9 +109,10 @@ def test_motor_car_bodies_and_degrees_of_freedom():
     assert len(MOTOR.bodies) == 31
     for part in ("motor housing", "motor rotor", "pinion", "gearbox housing"):
         assert sum(b.startswith(part) for b in MOTOR.bodies) == 4
-    # The motors' weight is carried: the wheel loads sum to the car's weight.
+    # The motors' and gearboxes' weight is carried: the wheel loads sum to the car's
+    # weight (motor housings 635 kg, gearboxes 400 kg each: the preset's masses).
     assert MOTOR.static_wheel_load == pytest.approx(
-        (43_862.5 + 2 * 2400 + 4 * 1850 + 4 * 635) * 9.81 / 8, rel=1e-12
+        (43_862.5 + 2 * 2400 + 4 * 1850 + 4 * 635 + 4 * 400) * 9.81 / 8, rel=1e-12
     )
 
 

@@ -149,7 +149,8 @@ class StepResult:
     depth
         Wear depth of the step over the arc-length grid, m (smoothed, as applied).
     energy
-        Mean contact patch energy of the leading wheelset per case, N (Eq. 4).
+        Mean contact patch energy per wheel of the leading wheelset, per case, N (Eq. 4),
+        over the samples in contact.
     gear
         Motor car: per-case gear statistics averaged over the drives (mesh force std,
         DTE std, contact-stress std, max contact stress); empty for the unpowered car.
@@ -224,10 +225,12 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
         lateral_sign=wear.wheel_lateral_sign(wheels),
         law=getattr(wear.JendelMap, cfg.wear_map)(),
     )
-    # Contact patch energy (Eq. 4) of the leading wheelset, both wheels and contacts,
-    # time-averaged while in contact.
+    # Contact patch energy (Eq. 4) of each wheel of the leading wheelset (its contacts
+    # summed), averaged over the samples in which the wheel touches the rail.
     e = np.abs(r.fx * r.xi) + np.abs(r.fy * r.eta) + np.abs(r.mz * r.phi)
-    lead = e[keep][:, :2, :].sum(axis=2)
+    wheel_e = e[keep][:, :2, :].sum(axis=2)
+    touching = r.normal[keep][:, :2, :].sum(axis=2) > 0
+    lead = wheel_e[touching]
     gear: dict[str, float] = {}
     if r.gear_statistics["mesh_force_std"].size:
         g = r.gear_statistics

@@ -78,7 +78,7 @@ class Car:
     Attributes
     ----------
     kind
-        ``"unpowered"`` (or ``"motor"`` once built).
+        ``"unpowered"`` or ``"motor"``.
     name
         Description.
     dof

@@ -191,10 +191,11 @@ impl Coupling {
     }
 
     /// Preset: assumption, no published value for a high-speed WN/TD coupling was found.
-    /// 1.0e6 N m/rad puts the rotor-pinion torsional mode near 100 Hz with a 2.5 kg m²
-    /// rotor and a 0.05 kg m² pinion side, well below the gear mesh frequency (about
-    /// 2.5 kHz at 300 km/h), as intended by a flexible coupling; damping 50 N m s/rad
-    /// (about 3 % of critical for that mode).
+    /// 1.0e6 N m/rad puts the rotor's torsional mode on the coupling near 100 Hz
+    /// (sqrt(k / I_rotor) / 2 pi = 101 Hz with the 2.5 kg m² rotor, the pinion held by the
+    /// far stiffer mesh), well below the gear mesh frequency (about 2.5 kHz at
+    /// 300 km/h), as intended by a flexible coupling; damping 50 N m s/rad is about 1.6 %
+    /// of critical for that mode.
     pub fn crh380a() -> Result<Self, GearError> {
         Self::new(1.0e6, 50.0)
     }

@@ -88,8 +88,15 @@ fn params(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<DrivetrainParams> {
     .map_err(ge)?;
     let coupling =
         Coupling::new(get(d, "coupling_stiffness")?, get(d, "coupling_damping")?).map_err(ge)?;
-    let set_speed: Option<f64> = get(d, "set_speed").ok();
-    let torque: Option<f64> = get(d, "torque").ok();
+    // Present keys must convert; a badly typed value is an error, not an absent key.
+    let set_speed: Option<f64> = match d.get_item("set_speed")? {
+        Some(_) => Some(get(d, "set_speed")?),
+        None => None,
+    };
+    let torque: Option<f64> = match d.get_item("torque")? {
+        Some(_) => Some(get(d, "torque")?),
+        None => None,
+    };
     let drive = match (set_speed, torque) {
         (Some(v), None) => MotorDrive::SetSpeed(v),
         (None, Some(t)) => MotorDrive::Torque(t),
@@ -321,7 +328,6 @@ fn car_simulate<'py>(
             let law = ContactLaw {
                 mu,
                 shear_modulus: STEEL_YOUNG / (2.0 * (1.0 + STEEL_POISSON)),
-                poisson: STEEL_POISSON,
             };
             let mut model = CarModel::new(spec, table, law, track, speed, s_start)?;
             let mut x = model.initial_state(wheel_load)?;

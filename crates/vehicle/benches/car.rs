@@ -58,7 +58,6 @@ fn model(motor: bool) -> Option<(CarModel, Vec<f64>)> {
     let law = ContactLaw {
         mu: 0.3,
         shear_modulus: railwear_contact::hertz::STEEL_YOUNG / (2.0 * (1.0 + poisson)),
-        poisson,
     };
     let spec = if motor {
         preset::motor_crh380a()

@@ -343,13 +343,6 @@ enum Prepared {
     },
 }
 
-/// Recorded contact quantities of one RHS evaluation (the outputs of a sample).
-#[derive(Debug, Clone, Default)]
-pub struct ContactSample {
-    /// Per wheel (wheelset-major, left then right) and contact (primary, second).
-    pub contacts: Vec<[ContactState; 2]>,
-}
-
 /// The car on a track as an ODE system.
 #[derive(Debug, Clone)]
 pub struct CarModel {
@@ -375,8 +368,6 @@ pub struct CarModel {
     body_track: Vec<TrackPoint>,
     /// Last evaluated contacts (filled on every RHS).
     contacts: Vec<[ContactState; 2]>,
-    /// Set when a wheelset left the contact table.
-    derailed: Option<usize>,
     /// Auxiliary state of the speed controller's integrator (motor car).
     controller_state: Option<usize>,
     /// Gear outputs of the last evaluation, per drive.
@@ -446,6 +437,19 @@ pub struct GearSample {
     pub coupling_torque: f64,
 }
 
+/// An element axis: 0 x, 1 y, 2 z.
+fn axis_ok(axis: usize) -> Result<(), VehicleError> {
+    if axis <= 2 {
+        Ok(())
+    } else {
+        Err(invalid(
+            "element axis",
+            axis as f64,
+            "must be 0 (x), 1 (y) or 2 (z)",
+        ))
+    }
+}
+
 fn invalid(name: &'static str, value: f64, reason: &'static str) -> VehicleError {
     VehicleError::InvalidArgument {
         name,
@@ -469,13 +473,7 @@ impl CarModel {
         crate::finite("s_start", s_start)?;
         crate::positive("track mass", spec.track.mass)?;
         crate::positive("track stiffness", spec.track.stiffness)?;
-        if !(spec.track.damping.is_finite() && spec.track.damping >= 0.0) {
-            return Err(invalid(
-                "track damping",
-                spec.track.damping,
-                "must be finite and >= 0",
-            ));
-        }
+        crate::non_negative("track damping", spec.track.damping)?;
         crate::positive("mu", law.mu)?;
         crate::positive("shear_modulus", law.shear_modulus)?;
         let mut dof_start = Vec::with_capacity(spec.bodies.len());
@@ -527,7 +525,6 @@ impl CarModel {
             q_force: vec![0.0; n_dof],
             body_track: Vec::new(),
             contacts: Vec::new(),
-            derailed: None,
             controller_state: None,
             gear: Vec::new(),
             split: None,
@@ -564,13 +561,15 @@ impl CarModel {
                 } => {
                     crate::positive("damper c1", curve.c1)?;
                     crate::positive("damper c2", curve.c2)?;
+                    crate::non_negative("damper knee", curve.knee)?;
+                    axis_ok(*axis)?;
                     crate::positive("damper series stiffness", *k_series)?;
                     let state = model.n_aux;
                     model.n_aux += 1;
                     Prepared::Series {
                         a: model.resolve(a, b)?,
                         b: model.resolve(b, a)?,
-                        axis: (*axis).min(2),
+                        axis: *axis,
                         curve: *curve,
                         k_series: *k_series,
                         state,
@@ -589,7 +588,7 @@ impl CarModel {
                     Prepared::Stop {
                         a: model.resolve(a, b)?,
                         b: model.resolve(b, a)?,
-                        axis: (*axis).min(2),
+                        axis: *axis,
                         curve: curve.clone(),
                     }
                 }
@@ -610,6 +609,19 @@ impl CarModel {
                         d.wheelset as f64,
                         "wheelset, rotor, pinion, gearbox housing or motor housing of the wrong kind",
                     ));
+                }
+                // The nominal rotations must cancel in the DTE and the coupling twist.
+                let (rb1, rb2) = d.mesh.base_radii();
+                for b in [d.rotor, d.pinion] {
+                    if let BodyKind::Spin { ratio } = model.spec.bodies[b].kind {
+                        if (ratio * rb1 / rb2 - 1.0).abs() > 1e-9 {
+                            return Err(invalid(
+                                "spin ratio",
+                                ratio,
+                                "rotor and pinion must turn at the gear ratio z2/z1",
+                            ));
+                        }
+                    }
                 }
             }
             for (i, &r) in tr.resistance.iter().enumerate() {
@@ -742,6 +754,14 @@ impl CarModel {
         };
         let l_carrier = self.spec.bodies[carrier].longitudinal;
         let delta = place - l_carrier;
+        // The frame offsets are those of the element's place: both ends must sit there.
+        if (offset[0] - delta).abs() > 1e-9 {
+            return Err(invalid(
+                "element point",
+                offset[0],
+                "both ends of an element must sit at the same longitudinal place",
+            ));
+        }
         let frame = if delta.abs() > 1e-9 {
             let key = (carrier, delta);
             let idx = match self
@@ -1037,6 +1057,10 @@ impl CarModel {
             let i0 = self.dof_start[body];
             let tp = self.body_track[body];
             let s_w = s_car + self.spec.bodies[body].longitudinal;
+            if !(x[i0 + 1].is_finite() && x[i0 + 2].is_finite() && x[i0 + 3].is_finite()) {
+                // A diverging stage, not a derailment.
+                return Err(VehicleError::Unstable { t, index: i0 + 1 });
+            }
             let mut rails = self.track.rails(s_w);
             let r0 = self.rail_start();
             let nw = 2 * self.wheelsets.len();
@@ -1057,7 +1081,6 @@ impl CarModel {
                 let c = wheel_contacts(&self.table, self.creep, &self.law, side, &kin, &rails)
                     .map_err(|message| VehicleError::Model { t, message })?;
                 let Some(c) = c else {
-                    self.derailed = Some(w);
                     return Err(VehicleError::Model {
                         t,
                         message: format!(
@@ -1233,7 +1256,9 @@ impl CarModel {
         let integral = self.controller_state.map_or(0.0, |ci| x[2 * n + ci]);
         let m = substeps.max(1);
         let dh = h / m as f64;
-        let mut means = Vec::with_capacity(tr.drives.len());
+        // The previous step's buffer, reused: no allocation per step.
+        let mut means = self.split.take().unwrap_or_default();
+        means.clear();
         let mut all_stats = std::mem::take(&mut self.gear_stats);
         for (d, stats) in tr.drives.iter().zip(all_stats.iter_mut()) {
             let (iw, ir, ip, ig) = (

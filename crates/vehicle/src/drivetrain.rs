@@ -14,7 +14,7 @@
 //! pushes the train forward. Both wheels of the axle are taken as equal (straight track,
 //! no lateral creepage or spin).
 
-use crate::VehicleError;
+use crate::{non_negative, positive, VehicleError};
 use railwear_contact::hertz::{STEEL_POISSON, STEEL_YOUNG};
 use railwear_contact::{CreepTable, Elastic, HertzShape};
 use railwear_gear::{
@@ -179,22 +179,6 @@ pub struct Drivetrain {
     b: f64,
     shear_modulus: f64,
     poisson: f64,
-}
-
-fn positive(name: &'static str, v: f64) -> Result<f64, VehicleError> {
-    crate::positive(name, v)
-}
-
-fn non_negative(name: &'static str, v: f64) -> Result<f64, VehicleError> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(VehicleError::InvalidArgument {
-            name,
-            value: v,
-            reason: "must be finite and >= 0",
-        })
-    }
 }
 
 /// Gear errors at construction are parameter errors of the drive train.

@@ -150,6 +150,19 @@ pub(crate) fn positive(name: &'static str, v: f64) -> Result<f64, VehicleError> 
     }
 }
 
+/// Returns `Ok(v)` if `v` is finite and >= 0.
+pub(crate) fn non_negative(name: &'static str, v: f64) -> Result<f64, VehicleError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(VehicleError::InvalidArgument {
+            name,
+            value: v,
+            reason: "must be finite and >= 0",
+        })
+    }
+}
+
 /// Number of fixed steps of `dt` in `duration` for a run recording every `output_every`
 /// steps, with the arguments checked (both times > 0, at least one and at most 2e9
 /// steps, `output_every` >= 1).

@@ -86,6 +86,10 @@ const MOTOR_MOUNT_K_ROT: f64 = 2e6;
 /// axle: 5e6 N/m and 5.6e3 N s/m give the drive-train preset's 1.8e6 N m/rad and
 /// 2e3 N m s/rad about the axle (assumptions, see `DrivetrainParams::crh380a`).
 const GEARBOX_LATERAL: f64 = 0.45;
+/// Gearbox housing mass with the gear wheel (kg), carried on the axle. Assumption: about
+/// 400 kg for a single-stage unit of this size (the drive-train preset's 30 kg m² about
+/// the axle is 400 kg at 0.27 m); the link to the frame carries none of it statically.
+const GEARBOX_MASS: f64 = 400.0;
 const GEARBOX_LINK_ARM: f64 = 0.6;
 const GEARBOX_LINK_K: f64 = 5e6;
 const GEARBOX_LINK_C: f64 = 5.6e3;
@@ -319,8 +323,10 @@ fn add_drives(
         let wheelset = 3 + w;
         let frame = if xb > 0.0 { 1 } else { 2 };
         let towards_centre = -(xa - xb).signum();
-        // The gear wheel adds to the wheelset's spin inertia (drive-train preset).
+        // The gear wheel adds to the wheelset's spin inertia (drive-train preset), and the
+        // gearbox housing, which rides on the axle, to its mass.
         bodies[wheelset].inertia[1] = dt.wheelset_inertia;
+        bodies[wheelset].mass += GEARBOX_MASS;
         let motor_housing = bodies.len();
         bodies.push(Body {
             name: format!("motor housing {}", w + 1),

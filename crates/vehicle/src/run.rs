@@ -167,7 +167,17 @@ pub fn run_car(
     let mut scratch = vec![0.0; dim];
     let adaptive = matches!(integration, Integration::Adaptive(_));
     // Sliding Y/Q means per wheel over the samples of one window.
+    crate::positive("quotient limit", limits.quotient)?;
+    crate::positive("quotient window", limits.quotient_window)?;
+    crate::positive("lift-off distance", limits.lift_off_distance)?;
     let ds_sample = model.speed() * dt * output_every as f64;
+    if ds_sample > limits.quotient_window {
+        return Err(VehicleError::InvalidArgument {
+            name: "output_every",
+            value: output_every as f64,
+            reason: "output samples further apart than the Y/Q window: record more often",
+        });
+    }
     let window = ((limits.quotient_window / ds_sample).round() as usize).max(1);
     let mut quotients: Vec<std::collections::VecDeque<f64>> =
         vec![std::collections::VecDeque::with_capacity(window + 1); n_wheels];

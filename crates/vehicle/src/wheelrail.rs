@@ -283,10 +283,9 @@ pub struct RailOffsets {
 pub struct ContactLaw {
     /// Coefficient of friction.
     pub mu: f64,
-    /// Shear modulus (Pa).
+    /// Shear modulus (Pa). (Poisson's ratio enters through the Kalker coefficients the
+    /// contact table holds.)
     pub shear_modulus: f64,
-    /// Poisson's ratio.
-    pub poisson: f64,
 }
 
 /// Evaluates both contacts of one wheel (`side` 0 left, 1 right). Returns `Ok(None)`
