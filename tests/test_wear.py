@@ -534,3 +534,24 @@ def test_empty_batch_still_checks_settings():
     with pytest.raises(InvalidArgumentError) as info:
         wear.accumulate(e, e, e, e, e, e, e, e, V, dt=1e-3, grid=GRID, hardness=-1.0)
     assert info.value.argument == "hardness"
+
+
+def test_rigid_sliding_model_matches_full_sliding_and_drops_the_release_slip():
+    k = wear.JendelMap.constant(1e-3)
+
+    def vol(xi, model):
+        return wear.patch_wear(
+            6e-3, 4.8e-3, 7e4, (xi, 0.0, 0.0), 83.3, law=k, regime_velocity=model
+        ).volume
+
+    # Full sliding: the slip is the rigid slip, both models agree.
+    assert vol(0.1, "rigid-sliding") == pytest.approx(vol(0.1, "rigid"), rel=1e-9)
+    # Small creepage: FASTSIM's sliding distance is dominated by the release slip (wear
+    # about linear in xi); without it the wear grows much faster (slip zone and slip
+    # both grow with xi).
+    f1, f2 = vol(1e-4, "rigid"), vol(2e-4, "rigid")
+    r1, r2 = vol(1e-4, "rigid-sliding"), vol(2e-4, "rigid-sliding")
+    assert r1 < 0.05 * f1
+    assert r2 / r1 > 3.0 > f2 / f1
+    with pytest.raises(InvalidArgumentError):
+        wear.patch_wear(6e-3, 4.8e-3, 7e4, (1e-3, 0, 0), 83.3, regime_velocity="exact")

@@ -69,7 +69,12 @@ class CycleConfig:
     speed
         Running speed, m/s (paper: 300 km/h).
     spectrum
-        Irregularity spectrum: ``"german-low"``, ``"german-high"`` or ``"china"``.
+        Irregularity spectrum: ``"china"`` (the default: the Chinese ballastless spectrum,
+        TB/T 3352, for the paper's Chinese high-speed main line; with it the tangent
+        track's largest longitudinal creep forces are 7.5 kN (motor car) and 3.5 kN
+        (unpowered car) against the paper's 13.2 and 9.2 kN, with the German
+        low-interference spectrum 17.1 and 15.8 kN), ``"german-low"`` or
+        ``"german-high"``.
     seed
         Seed of the irregularities (the same on every case, as in the paper).
     case_length
@@ -77,6 +82,13 @@ class CycleConfig:
         case weights are kept.
     wear_map
         Jendel coefficients: ``"paper"`` (the medians), ``"lower"`` or ``"upper"``.
+    slip_model
+        How the wear model reads FASTSIM's slip (``regime_velocity`` of
+        :func:`railwear.wear.accumulate`): ``"rigid-sliding"`` (the default: the rigid
+        slip of the cells FASTSIM finds sliding, for the map's region and the sliding
+        distance; assumption, chosen against the paper: FASTSIM's own sliding distance
+        is dominated at tread creepages by the simplified theory's release slip and
+        wears 30 times more), ``"rigid"`` or ``"local"``.
     smoothing
         Cut-off wavelength of the Gaussian filter applied to each step's wear depth, m
         (assumption: a few millimetres removes the sampling noise of the contact
@@ -93,10 +105,11 @@ class CycleConfig:
     step_distance: float = 1500e3
     max_step_depth: float | None = None
     speed: float = 300 / 3.6
-    spectrum: str = "german-low"
+    spectrum: str = "china"
     seed: int = 1
     case_length: float | None = None
     wear_map: str = "paper"
+    slip_model: str = "rigid-sliding"
     smoothing: float = 0.004
     output_rate: float = vehicle.DEFAULT_OUTPUT_RATE
     grid_step: float = 2.5e-4
@@ -122,6 +135,10 @@ class CycleConfig:
         if self.spectrum not in _SPECTRA:
             raise InvalidArgumentError(
                 f"`spectrum` must be one of {sorted(_SPECTRA)}", argument="spectrum"
+            )
+        if self.slip_model not in ("rigid", "local", "rigid-sliding"):
+            raise InvalidArgumentError(
+                "`slip_model` must be rigid, local or rigid-sliding", argument="slip_model"
             )
         if self.wear_map not in ("paper", "lower", "upper"):
             raise InvalidArgumentError(
@@ -155,8 +172,8 @@ class StepResult:
         Motor car: per-case gear statistics averaged over the drives (mesh force std,
         DTE std, contact-stress std, max contact stress); empty for the unpowered car.
     case_depth
-        Wear depth per metre of running on each case (shape (cases, grid)), m/m, before
-        weighting and smoothing.
+        Wear depth per metre of running on each case's transition and curve (shape
+        (cases, grid)), m/m, before weighting and smoothing.
 
     """
 
@@ -200,31 +217,44 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     r = vehicle.simulate(
         car, case, wheel, None, speed=cfg.speed, irregularities=irr, output_rate=cfg.output_rate
     )
-    # Wear counts over the run after the irregularities have faded in.
+    # Wear counts over the run after the irregularities have faded in, and separately
+    # for the lead-in tangent and the rest (transition and curve): the line is weighted
+    # by section (see `_line_rate`).
     settle = vehicle.CAR_HALF_LENGTH + vehicle.IRREGULARITY_FADE
     keep = r.position > settle
-    distance = float(r.position[keep][-1] - r.position[keep][0])
     grid = np.asarray(task["grid"])
     # The patch's lateral axis lies along the profile's tangent: contacts and strips are
     # placed by arc length along the current profile.
-    s_contact = np.interp(r.wheel_y[keep], wheel.y, wheel.arc_length)
+    s_contact = np.interp(r.wheel_y, wheel.y, wheel.arc_length)
     dt_sample = float(r.time[1] - r.time[0])
     wheels = r.normal.shape[1]
-    w = wear.accumulate(
-        r.normal[keep],
-        r.a[keep],
-        r.b[keep],
-        r.xi[keep],
-        r.eta[keep],
-        r.phi[keep],
-        s_contact,
-        r.radius[keep],
-        r.speed,
-        dt=dt_sample,
-        grid=(float(grid[0]), float(grid[1] - grid[0]), grid.size),
-        lateral_sign=wear.wheel_lateral_sign(wheels),
-        law=getattr(wear.JendelMap, cfg.wear_map)(),
-    )
+    # The car centre is past the tangent once its front wheelset is (10 m ahead).
+    on_tangent = keep & (r.position + vehicle.CAR_HALF_LENGTH < case.tangent_length)
+    on_curve = keep & ~on_tangent
+
+    def rate(mask: npt.NDArray[np.bool_]) -> FloatArray:
+        if mask.sum() < 2:
+            return np.zeros(grid.size)
+        distance = float(r.position[mask][-1] - r.position[mask][0]) + r.speed * dt_sample
+        w = wear.accumulate(
+            r.normal[mask],
+            r.a[mask],
+            r.b[mask],
+            r.xi[mask],
+            r.eta[mask],
+            r.phi[mask],
+            s_contact[mask],
+            r.radius[mask],
+            r.speed,
+            dt=dt_sample,
+            grid=(float(grid[0]), float(grid[1] - grid[0]), grid.size),
+            lateral_sign=wear.wheel_lateral_sign(wheels),
+            law=getattr(wear.JendelMap, cfg.wear_map)(),
+            regime_velocity=cfg.slip_model,  # type: ignore[arg-type]
+        )
+        # Per metre of running, averaged over the car's wheels.
+        return np.asarray(w.depth) / (distance * wheels)
+
     # Contact patch energy (Eq. 4) of each wheel of the leading wheelset (its contacts
     # summed), averaged over the samples in which the wheel touches the rail.
     e = np.abs(r.fx * r.xi) + np.abs(r.fy * r.eta) + np.abs(r.mz * r.phi)
@@ -241,8 +271,8 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             "stress_max": float(g["stress_hertz_max"].max()),
         }
     return {
-        # Per metre of running, averaged over the car's wheels.
-        "depth_per_m": np.asarray(w.depth) / (distance * wheels),
+        "tangent_per_m": rate(on_tangent),
+        "depth_per_m": rate(on_curve),
         "energy_leading": float(lead.mean()),
         "gear": gear,
     }
@@ -268,6 +298,23 @@ def _grid(profile: Profile, step: float) -> FloatArray:
     total = float(profile.arc_length[-1])
     n = int(total / step) + 1
     return np.arange(n) * step
+
+
+def _line_rate(
+    cases: Sequence[track.TrackCase], outputs: Sequence[dict[str, object]]
+) -> FloatArray:
+    """Return the line's wear per metre from the cases' section rates.
+
+    Table 1 gives the line's share of each curve radius and of tangent track (71.9 %).
+    Each radius's share takes the wear rate of its case's transition and curve, the
+    tangent share the mean rate over the cases' tangent sections (assumption: a curve's
+    transitions belong to its share; the case lengths, which keep whole transitions,
+    are only what is simulated).
+    """
+    tangent = np.mean([np.asarray(o["tangent_per_m"]) for o in outputs], axis=0)
+    pairs = zip(cases, outputs, strict=True)
+    curves = sum(c.share * np.asarray(o["depth_per_m"]) for c, o in pairs)
+    return track.PAPER_TANGENT_SHARE * tangent + curves
 
 
 def _smoothed(depth: FloatArray, ds: float, length: float) -> FloatArray:
@@ -452,7 +499,7 @@ def _one_step(
     for car in cfg.cars:
         start = result.mileage[car][-1]
         distance = min(cfg.step_distance, cfg.total_distance - start)
-        per_m = sum(c.weight * outputs[(car, c.name)]["depth_per_m"] for c in cases)
+        per_m = _line_rate(cases, [outputs[(car, c.name)] for c in cases])
         if cfg.max_step_depth is not None and per_m.max() > 0:
             distance = min(distance, cfg.max_step_depth / float(per_m.max()))
         depth = _smoothed(per_m * distance, float(grid[1] - grid[0]), cfg.smoothing)

@@ -63,7 +63,7 @@ __all__ = [
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
 #: Which sliding velocity selects the wear map's region (see :func:`patch_wear`).
-RegimeVelocity = Literal["rigid", "local"]
+RegimeVelocity = Literal["rigid", "local", "rigid-sliding"]
 
 #: Hardness of the wheel tread, Pa: 300 HB x 9.80665e6 Pa/HB = 2.94 GPa (defined once, in
 #: the Rust core). Assumption, the paper gives no H: ER8/ER9-class wheel steels
@@ -272,7 +272,10 @@ def patch_wear(
         macroscopic sliding velocity of Jendel's pin-on-disc tests) or ``"local"``
         (FASTSIM's local slip velocity ``V |s|``, which in the slip zone includes the
         release of the elastic displacement, about 0.4 m/s at 300 km/h whatever the
-        creepage). The sliding distance is FASTSIM's slip either way.
+        creepage); with both, the sliding distance is FASTSIM's slip. ``"rigid-sliding"``
+        takes the rigid slip for the sliding distance of the cells that slip too (without
+        the simplified theory's release slip, which dominates FASTSIM's sliding distance
+        at small creepage).
     traction_bound
         FASTSIM's traction bound (the wear uses the Hertz pressure either way).
 

@@ -265,6 +265,12 @@ pub enum RegimeVelocity {
     Rigid,
     /// FASTSIM's local slip velocity `V |s|`.
     Local,
+    /// The rigid slip for both the regime and the sliding distance of the cells that slip
+    /// (`|w| dx` instead of FASTSIM's `|s| dx`): the slip zone as FASTSIM finds it, but
+    /// without the simplified theory's release slip `L dg/dx`, which at small creepage
+    /// dominates FASTSIM's sliding distance (so wear grows with the creepage squared, as
+    /// micro-slip does in the exact theory, not linearly).
+    RigidSliding,
 }
 
 impl WearSettings {
@@ -649,7 +655,13 @@ fn patch_into(
                 continue;
             }
             let step = quad.du[i] * aj; // interval length, m
-            let slip = (sx * sx + sy * sy).sqrt(); // |s|, dimensionless
+            let rigid = set.regime_velocity == RegimeVelocity::RigidSliding;
+            let slip = if rigid {
+                let (x, y) = (quad.u[i] * aj, p.b * quad.v[j]);
+                (p.xi - p.phi * y).hypot(p.eta + p.phi * x)
+            } else {
+                (sx * sx + sy * sy).sqrt() // |s|, dimensionless
+            };
             let disp = slip * step; // slip displacement of the interval, m
             if let Some(map) = archard {
                 let (mean, corr, sliding) = if was_slipping {
@@ -665,14 +677,20 @@ fn patch_into(
                 let pressure = pj * mean;
                 let v_slip = match set.regime_velocity {
                     RegimeVelocity::Local => speed * slip / sliding,
+                    RegimeVelocity::RigidSliding => speed * slip,
                     RegimeVelocity::Rigid => {
                         let (x, y) = (quad.u[i] * aj, p.b * quad.v[j]);
                         speed * (p.xi - p.phi * y).hypot(p.eta + p.phi * x)
                     }
                 };
                 // Eq. 2 summed over the interval, before the division by H:
-                // K p |v_s| (ℓ / V) = K p |Δs| (Pa m), with the bound correction.
-                let work = pj * (mean * disp + l_slip * gj * corr).max(0.0);
+                // K p |v_s| (ℓ / V) = K p |Δs| (Pa m), with the bound correction (the
+                // release slip, absent from the rigid sliding).
+                let work = if rigid {
+                    pj * mean * disp * sliding
+                } else {
+                    pj * (mean * disp + l_slip * gj * corr).max(0.0)
+                };
                 acc += map.coefficient(pressure, v_slip, h) * work;
             } else {
                 // Frictional work per unit area of the strip's material per passage.
@@ -713,7 +731,13 @@ fn patch_into(
             if !slipping {
                 continue;
             }
-            let disp = l_slip * (t - g); // slip displacement of the sub-interval, m
+            let disp = if set.regime_velocity == RegimeVelocity::RigidSliding {
+                // Rigid slip over the sliding part of the sub-interval.
+                let y = p.b * quad.v[j];
+                (p.xi - p.phi * y).hypot(p.eta + p.phi * u_mid * aj) * step
+            } else {
+                l_slip * (t - g) // slip displacement of the sub-interval, m
+            };
             if let Some(map) = archard {
                 let (mean, corr, sliding) = if was_slipping {
                     (quad.tail_mean[m], quad.tail_corr[m], 1.0)
@@ -724,11 +748,15 @@ fn patch_into(
                 let pj = p0 * sq;
                 let v_slip = match set.regime_velocity {
                     RegimeVelocity::Local => speed * disp / (sliding * step), // m/s
-                    RegimeVelocity::Rigid => {
+                    RegimeVelocity::Rigid | RegimeVelocity::RigidSliding => {
                         speed * (p.xi - p.phi * y).hypot(p.eta + p.phi * u_mid * aj)
                     }
                 };
-                let work = pj * (mean * disp + l_slip * gj * corr).max(0.0);
+                let work = if set.regime_velocity == RegimeVelocity::RigidSliding {
+                    pj * mean * disp * sliding
+                } else {
+                    pj * (mean * disp + l_slip * gj * corr).max(0.0)
+                };
                 *depth_j += map.coefficient(pj * mean, v_slip, h) * work;
             } else {
                 // Mean traction over the sub-interval, times the slip displacement.

@@ -78,11 +78,14 @@ fn settings_from(
         regime_velocity: match regime {
             "rigid" => RegimeVelocity::Rigid,
             "local" => RegimeVelocity::Local,
+            "rigid-sliding" => RegimeVelocity::RigidSliding,
             other => {
                 return Err(argument_error(
                     py,
                     "regime_velocity",
-                    format!("regime_velocity must be 'rigid' or 'local', not {other:?}"),
+                    format!(
+                    "regime_velocity must be 'rigid', 'local' or 'rigid-sliding', not {other:?}"
+                ),
                 ))
             }
         },
