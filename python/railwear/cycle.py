@@ -94,7 +94,13 @@ class CycleConfig:
         (assumption: a few millimetres removes the sampling noise of the contact
         positions without flattening the wear band; ../shared/design/HARD-PARTS.md).
     output_rate
-        Contact samples per second for the wear model, Hz.
+        Contact samples per second for the wear model, Hz (250: a sample every 0.33 m at
+        300 km/h, against the 2 m shortest wavelength of the Chinese spectrum).
+    drive_step
+        The motor car's drive step, s (10 steps per mesh period at 300 km/h, the low end
+        of ../shared/design/HARD-PARTS.md's 10 to 20: against the single-rate solution the
+        gear statistics agree to 2.8 %, against 2.3 % at 2e-5 s, and the motor car runs
+        27 % faster).
     grid_step
         Spacing of the wear-depth grid along the wheel profile's arc length, m.
 
@@ -111,7 +117,8 @@ class CycleConfig:
     wear_map: str = "paper"
     slip_model: str = "rigid-sliding"
     smoothing: float = 0.004
-    output_rate: float = vehicle.DEFAULT_OUTPUT_RATE
+    output_rate: float = 250.0
+    drive_step: float = 4e-5
     grid_step: float = 2.5e-4
 
     @classmethod
@@ -126,7 +133,14 @@ class CycleConfig:
 
     def validate(self) -> None:
         """Raise :class:`InvalidArgumentError` naming the first bad field."""
-        for name in ("total_distance", "step_distance", "speed", "smoothing", "output_rate"):
+        for name in (
+            "total_distance",
+            "step_distance",
+            "speed",
+            "smoothing",
+            "output_rate",
+            "drive_step",
+        ):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 raise InvalidArgumentError(f"`{name}` must be > 0, got {v!r}", argument=name)
@@ -215,7 +229,14 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     spectrum = _SPECTRA[cfg.spectrum]()
     irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=cfg.seed)
     r = vehicle.simulate(
-        car, case, wheel, None, speed=cfg.speed, irregularities=irr, output_rate=cfg.output_rate
+        car,
+        case,
+        wheel,
+        None,
+        speed=cfg.speed,
+        irregularities=irr,
+        output_rate=cfg.output_rate,
+        drive_step=cfg.drive_step,
     )
     # Wear counts over the run after the irregularities have faded in, and separately
     # for the lead-in tangent and the rest (transition and curve): the line is weighted
