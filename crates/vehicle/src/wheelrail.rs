@@ -24,6 +24,10 @@ use railwear_contact::{
 /// 1500 mm, the usual figure for standard gauge.
 const RAIL_SPACING: f64 = 1.5;
 
+/// Least lateral range the contact table must cover (m): 2 x 8 mm, beyond the tread
+/// motions of running, up to the flange.
+const MIN_TABLE_SPAN: f64 = 0.016;
+
 /// Number of tabulated quantities per side, contact and grid point.
 const FIELDS: usize = 12;
 /// Field indices.
@@ -110,9 +114,39 @@ impl ContactTable {
         let geom = ContactGeometry::new(wheel.0, wheel.1, rail.0, rail.1, mounting)
             .map_err(|e| model_error(format!("contact geometry: {e}")))?;
         let ys: Vec<f64> = (0..n).map(|i| -y_max + i as f64 * dy).collect();
-        let rows = geom
-            .table(&ys, 0.0)
-            .map_err(|e| model_error(format!("contact table: {e}")))?;
+        // Each position on its own: a worn profile may have no contact (the wheel off the
+        // rail head) towards the ends of the range; the table then covers the contiguous
+        // range around the centre where the geometry solves, and beyond it the wheelset
+        // counts as derailed.
+        let solved: Vec<_> = ys.iter().map(|&y| geom.solve(y, 0.0)).collect();
+        let centre = n / 2;
+        if let Err(e) = &solved[centre] {
+            return Err(model_error(format!(
+                "contact table at the centred wheelset: {e}"
+            )));
+        }
+        let lo = (0..=centre)
+            .rev()
+            .take_while(|&i| solved[i].is_ok())
+            .last()
+            .unwrap_or(centre);
+        let hi = (centre..n)
+            .take_while(|&i| solved[i].is_ok())
+            .last()
+            .unwrap_or(centre);
+        if (ys[hi] - ys[lo]) < MIN_TABLE_SPAN {
+            return Err(model_error(format!(
+                "contact table: the geometry solves only from y = {:.2} to {:.2} mm",
+                ys[lo] * 1e3,
+                ys[hi] * 1e3
+            )));
+        }
+        let rows: Vec<_> = solved[lo..=hi]
+            .iter()
+            .filter_map(|r| r.as_ref().ok())
+            .copied()
+            .collect();
+        let n = rows.len();
         let elastic = Elastic::default();
         let mut data: [[Vec<f64>; 2]; 2] =
             std::array::from_fn(|_| std::array::from_fn(|_| vec![0.0; n * FIELDS]));
@@ -153,7 +187,7 @@ impl ContactTable {
             fade_in_second_contacts(&mut side[1], n, dy);
         }
         Ok(Self {
-            y0: -y_max,
+            y0: ys[lo],
             dy,
             n,
             data,
@@ -166,9 +200,9 @@ impl ContactTable {
         self.nominal_radius
     }
 
-    /// Largest tabulated |y| (m).
+    /// Smallest |y| at an end of the table (m).
     pub fn y_max(&self) -> f64 {
-        -self.y0
+        (-self.y0).min(self.y0 + self.dy * (self.n - 1) as f64)
     }
 
     /// Rigid wheel-plane height, contact angle and Hertz approach coefficient of the left
