@@ -96,7 +96,46 @@ def test_bad_configuration_names_the_field():
         (cycle.CycleConfig(cars=("tram",)), "cars"),
         (cycle.CycleConfig(spectrum="moon"), "spectrum"),
         (cycle.CycleConfig(wear_map="guess"), "wear_map"),
+        (cycle.CycleConfig(irregularity_scale=-1.0), "irregularity_scale"),
+        (cycle.CycleConfig(irregularity_scale=float("nan")), "irregularity_scale"),
+        (cycle.CycleConfig(friction=0.0), "friction"),
     ]:
         with pytest.raises(InvalidArgumentError) as info:
             bad.validate()
         assert info.value.argument == name
+
+
+def test_band_brackets_the_median_depth(uninterrupted):
+    r, out = uninterrupted
+    total, band = r.total_depth("unpowered"), r.total_band("unpowered")
+    assert band.shape == (2, 2, r.grid.size)
+    lo, hi = band[:, 0], band[:, 1]
+    assert np.all(lo <= total + 1e-18) and np.all(total <= hi + 1e-18)
+    # The paper's ranges: K2 and K4 from 1 to 10 (median 5.5), K3 30 to 40, K1 300 to 400.
+    k = np.argmax(total[-1])
+    assert lo[-1, k] < 0.95 * total[-1, k] and hi[-1, k] > 1.05 * total[-1, k]
+    f = results.read(out / "cycle.nc")
+    np.testing.assert_allclose(f["max_depth_band"][0, 1:], band.max(axis=2))
+
+
+def test_first_step_band_equals_a_run_with_the_bound_coefficients(uninterrupted):
+    r, _ = uninterrupted
+    with ThreadPoolExecutor(2) as pool:
+        for i, name in enumerate(("lower", "upper")):
+            cfg = cycle.CycleConfig(
+                cars=("unpowered",), total_distance=1500e3, case_length=200.0, wear_map=name
+            )
+            other = cycle.run_cycle(cfg, None, executor=pool, progress=False)
+            np.testing.assert_allclose(
+                other.total_depth("unpowered")[0], r.total_band("unpowered")[0, i], rtol=1e-9
+            )
+
+
+def test_the_motor_car_wears_deeper_than_the_unpowered_car():
+    # The paper's preset on cases cut to 400 m, one step: the traction creepage adds to
+    # the curving and irregularity creepages of the motor car (paper Sec. 3.1).
+    cfg = cycle.CycleConfig(total_distance=1500e3, case_length=400.0)
+    with ThreadPoolExecutor(2) as pool:
+        r = cycle.run_cycle(cfg, None, executor=pool, progress=False)
+    motor, unpowered = (float(r.total_depth(c)[-1].max()) for c in ("motor", "unpowered"))
+    assert motor > 1.1 * unpowered > 0

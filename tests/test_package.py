@@ -41,10 +41,24 @@ def test_exception_hierarchy():
     assert issubclass(errors.InvalidArgumentError, ValueError)
 
 
-def test_main_job_writes_plot(tmp_path, capsys):
-    assert main(["--out", str(tmp_path)]) == 0
+def test_demo_writes_plot(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path)]) == 0
     png = tmp_path / "creep_force_curves.png"
     assert png.stat().st_size > 10_000
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     out = capsys.readouterr().out
     assert "Hertz" in out and "Fx kN" in out
+
+
+def test_main_job_runs_the_quick_cycle_and_writes_its_results(tmp_path, capsys):
+    assert main(["cycle", "--quick", "--workers", "2", "--out", str(tmp_path)]) == 0
+    for name in ("cycle.nc", "summary.md", "max_depth.png", "tread_wear.png", "gear_indices.png"):
+        assert (tmp_path / name).stat().st_size > 500, name
+    out = capsys.readouterr().out
+    assert "max wear depth" in out and "paper" in out
+
+
+def test_main_job_refuses_a_checkpoint_of_another_cycle(tmp_path, capsys):
+    (tmp_path / "checkpoint.npz").write_bytes(b"not a checkpoint")
+    assert main(["cycle", "--quick", "--out", str(tmp_path)]) == 2
+    assert "railwear: error" in capsys.readouterr().out

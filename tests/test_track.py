@@ -541,6 +541,18 @@ def test_zero_track():
     assert Irregularities.zero(10.0).s.size == 41
 
 
+def test_scaled_multiplies_every_component_and_the_psd_by_its_square(german_long):
+    half = german_long.scaled(0.5)
+    for name in (*track.COMPONENTS, "left_vertical", "right_lateral"):
+        np.testing.assert_allclose(getattr(half, name), 0.5 * getattr(german_long, name))
+    assert half.period == german_long.period
+    ratio = np.var(half.vertical) / np.var(german_long.vertical)
+    assert ratio == pytest.approx(0.25, rel=1e-12)
+    with pytest.raises(InvalidArgumentError) as info:
+        german_long.scaled(-1.0)
+    assert info.value.argument == "factor"
+
+
 @pytest.mark.parametrize(
     ("kwargs", "argument"),
     [

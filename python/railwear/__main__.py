@@ -1,6 +1,10 @@
-"""``python -m railwear``: the main job on built-in defaults.
+"""``railwear`` (or ``python -m railwear``): the main job on built-in defaults.
 
-For now the contact demo: a tread contact of a high-speed wheel on a 60E1 rail head,
+``railwear cycle`` (the default) wears the wheels of the motor car and the unpowered car
+over the paper's re-profiling cycle (210,000 km in steps of 1500 km on the six track
+cases at 300 km/h) and writes ``cycle.nc``, the figures and ``summary.md``; ``--quick``
+runs three short steps. ``railwear demo`` runs the demos of the pipeline's stages: a
+tread contact of a high-speed wheel on a 60E1 rail head,
 its Hertz ellipse, creep forces by FASTSIM, the fast law and Kalker's linear theory, and
 a PNG of the creep-force curves; then the contact geometry of S1002 wheels on 60E1 rails
 at 1:40 (the defaults while no CHN60/LMA definition is available) with its equivalent
@@ -8,7 +12,7 @@ conicity and a PNG of the contact table; then the motor car's drive train at 300
 (traction motor, coupling, helical gear mesh, wheelset on the rail) with the gear
 indices and a PNG of its response; then the motor and the unpowered car on the paper's
 R 7000 m case with irregularities, their creep forces and the motor car's gear indices,
-and a PNG along the track. Later stages replace it with the wear cycle.
+and a PNG along the track.
 """
 
 from __future__ import annotations
@@ -32,28 +36,30 @@ WHEEL_LOAD = 14e3 * 9.81 / 2.0
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run ``railwear [demo|cycle] ...``; return the process exit code."""
+    """Run ``railwear [cycle|demo] ...``; return the process exit code."""
     parser = argparse.ArgumentParser(prog="railwear", description=__doc__)
-    parser.add_argument("--out", type=Path, default=Path("railwear-out"), help="output folder")
     sub = parser.add_subparsers(dest="command")
-    sub.add_parser("demo", help="the stage demos (the default)")
-    cyc = sub.add_parser("cycle", help="wear both cars over a re-profiling cycle")
+    cyc = sub.add_parser("cycle", help="wear both cars over a re-profiling cycle (the default)")
     cyc.add_argument("--preset", choices=["paper"], default="paper", help="cycle preset")
     cyc.add_argument("--quick", action="store_true", help="three short steps (smoke test)")
     cyc.add_argument("--workers", type=int, default=None, help="processes (default: cores)")
-    cyc.add_argument("--out", type=Path, default=Path("railwear-out"), dest="cycle_out")
+    demo = sub.add_parser("demo", help="the demos of the pipeline's stages")
+    for p in (cyc, demo):
+        p.add_argument("--out", type=Path, default=Path("railwear-out"), help="output folder")
     args = parser.parse_args(argv)
-    if args.command == "cycle":
-        return _cycle(args)
-    try:
-        _contact_demo(args.out)
-        _geometry_demo(args.out)
-        _drivetrain_demo(args.out)
-        _vehicle_demo(args.out)
-        return 0
-    except RailwearError as exc:
-        print(f"railwear: error: {exc}")
-        return 2
+    if args.command == "demo":
+        try:
+            _contact_demo(args.out)
+            _geometry_demo(args.out)
+            _drivetrain_demo(args.out)
+            _vehicle_demo(args.out)
+            return 0
+        except RailwearError as exc:
+            print(f"railwear: error: {exc}")
+            return 2
+    if args.command is None:
+        args = parser.parse_args(["cycle"])
+    return _cycle(args)
 
 
 def _contact_demo(out: Path) -> None:
@@ -184,12 +190,15 @@ def _cycle(args: argparse.Namespace) -> int:
     from railwear import cycle, results
 
     config = cycle.CycleConfig.quick() if args.quick else cycle.CycleConfig.paper()
-    out = args.cycle_out
+    out = args.out
     try:
         r = cycle.run_cycle(config, out, workers=args.workers)
     except RailwearError as exc:
         print(f"railwear: error: {exc}")
         return 2
+    except KeyboardInterrupt:
+        print(f"\nrailwear: interrupted; the same command resumes from {out / 'checkpoint.npz'}")
+        return 130
     for png in plots.cycle_figures(r, out):
         print(f"wrote {png}")
     summary = results.summary_markdown(r)

@@ -21,9 +21,11 @@ from __future__ import annotations
 
 import json
 import math
+import multiprocessing
 import os
 import sys
 import time
+import zipfile
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
@@ -75,8 +77,20 @@ class CycleConfig:
         (unpowered car) against the paper's 13.2 and 9.2 kN, with the German
         low-interference spectrum 17.1 and 15.8 kN), ``"german-low"`` or
         ``"german-high"``.
+    irregularity_scale
+        Amplitude factor on the irregularities drawn from ``spectrum`` (PSD times its
+        square). Calibrated, not from a source: the paper's line is "a typical Chinese
+        high-speed main line" with measured irregularities it does not give; it states
+        the largest longitudinal creep forces on tangent track at 300 km/h, 13.2 kN
+        (motor car) and 9.2 kN (unpowered car). TB/T 3352 as published gives 7.3 and
+        3.4 kN here; 1.5 times its amplitude gives 9.3 kN for the unpowered car, the
+        value fitted, and 14.7 kN for the motor car, which is then a check
+        (VALIDATION.md).
     seed
         Seed of the irregularities (the same on every case, as in the paper).
+    friction
+        Wheel-rail coefficient of friction, for the dynamics and the wear model (default
+        :data:`railwear.vehicle.FRICTION`).
     case_length
         If set, each track case is shortened to this length, m (for quick runs); the
         case weights are kept.
@@ -112,7 +126,9 @@ class CycleConfig:
     max_step_depth: float | None = None
     speed: float = 300 / 3.6
     spectrum: str = "china"
+    irregularity_scale: float = 1.5
     seed: int = 1
+    friction: float = vehicle.FRICTION
     case_length: float | None = None
     wear_map: str = "paper"
     slip_model: str = "rigid-sliding"
@@ -140,10 +156,16 @@ class CycleConfig:
             "smoothing",
             "output_rate",
             "drive_step",
+            "friction",
         ):
             v = getattr(self, name)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 raise InvalidArgumentError(f"`{name}` must be > 0, got {v!r}", argument=name)
+        scale = self.irregularity_scale
+        if not (isinstance(scale, int | float) and math.isfinite(scale) and scale >= 0):
+            raise InvalidArgumentError(
+                f"`irregularity_scale` must be >= 0, got {scale!r}", argument="irregularity_scale"
+            )
         if not self.cars or any(c not in ("motor", "unpowered") for c in self.cars):
             raise InvalidArgumentError(f"unknown car in {self.cars!r}", argument="cars")
         if self.spectrum not in _SPECTRA:
@@ -188,6 +210,9 @@ class StepResult:
     case_depth
         Wear depth per metre of running on each case's transition and curve (shape
         (cases, grid)), m/m, before weighting and smoothing.
+    band_depth
+        The step's wear depth with every region of the map at its lower and at its upper
+        coefficient (shape (2, grid)), m, on the same contacts as ``depth``.
 
     """
 
@@ -196,6 +221,7 @@ class StepResult:
     energy: FloatArray
     gear: dict[str, FloatArray] = field(default_factory=dict)
     case_depth: FloatArray | None = None
+    band_depth: FloatArray | None = None
 
 
 @dataclass
@@ -215,6 +241,18 @@ class CycleResult:
         d = np.array([s.depth for s in self.steps[car]])
         return np.cumsum(d, axis=0) if d.size else np.zeros((0, self.grid.size))
 
+    def total_band(self, car: str) -> FloatArray:
+        """Return the band of :meth:`total_depth` (shape (steps, 2, grid): lower, upper), m.
+
+        Each step's lower and upper depth comes from the contacts of the profile worn with
+        the median coefficients: a first-order band, which leaves out how a shallower or
+        deeper wear would have changed the contact on later steps.
+        """
+        steps = self.steps[car]
+        if not steps or any(s.band_depth is None for s in steps):
+            return np.zeros((0, 2, self.grid.size))
+        return np.cumsum(np.array([s.band_depth for s in steps]), axis=0)
+
 
 def _case_run(task: dict[str, object]) -> dict[str, object]:
     """Run one (car, case) and compute its wear.
@@ -228,6 +266,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     wheel = Profile(np.asarray(task["wheel_y"]), np.asarray(task["wheel_z"]), "wheel", "worn")
     spectrum = _SPECTRA[cfg.spectrum]()
     irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=cfg.seed)
+    irr = irr.scaled(cfg.irregularity_scale)
     r = vehicle.simulate(
         car,
         case,
@@ -237,6 +276,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
         irregularities=irr,
         output_rate=cfg.output_rate,
         drive_step=cfg.drive_step,
+        mu=cfg.friction,
     )
     # Wear counts over the run after the irregularities have faded in, and separately
     # for the lead-in tangent and the rest (transition and curve): the line is weighted
@@ -253,7 +293,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     on_tangent = keep & (r.position + vehicle.CAR_HALF_LENGTH < case.tangent_length)
     on_curve = keep & ~on_tangent
 
-    def rate(mask: npt.NDArray[np.bool_]) -> FloatArray:
+    def rate(mask: npt.NDArray[np.bool_], law: wear.JendelMap) -> FloatArray:
         if mask.sum() < 2:
             return np.zeros(grid.size)
         distance = float(r.position[mask][-1] - r.position[mask][0]) + r.speed * dt_sample
@@ -270,7 +310,8 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             dt=dt_sample,
             grid=(float(grid[0]), float(grid[1] - grid[0]), grid.size),
             lateral_sign=wear.wheel_lateral_sign(wheels),
-            law=getattr(wear.JendelMap, cfg.wear_map)(),
+            law=law,
+            mu=cfg.friction,
             regime_velocity=cfg.slip_model,  # type: ignore[arg-type]
         )
         # Per metre of running, averaged over the car's wheels.
@@ -291,9 +332,16 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             "stress_std": float(g["stress_hertz_std"].mean()),
             "stress_max": float(g["stress_hertz_max"].max()),
         }
+    # The band: the same contacts worn with each region's lower and upper coefficient
+    # (the dynamics do not depend on K).
+    maps = [getattr(wear.JendelMap, name)() for name in (cfg.wear_map, "lower", "upper")]
+    tangent = np.array([rate(on_tangent, m) for m in maps])
+    curve = np.array([rate(on_curve, m) for m in maps])
     return {
-        "tangent_per_m": rate(on_tangent),
-        "depth_per_m": rate(on_curve),
+        "tangent_per_m": tangent[0],
+        "depth_per_m": curve[0],
+        "band_tangent_per_m": tangent[1:],
+        "band_depth_per_m": curve[1:],
         "energy_leading": float(lead.mean()),
         "gear": gear,
     }
@@ -322,7 +370,7 @@ def _grid(profile: Profile, step: float) -> FloatArray:
 
 
 def _line_rate(
-    cases: Sequence[track.TrackCase], outputs: Sequence[dict[str, object]]
+    cases: Sequence[track.TrackCase], outputs: Sequence[dict[str, object]], band: bool = False
 ) -> FloatArray:
     """Return the line's wear per metre from the cases' section rates.
 
@@ -330,11 +378,13 @@ def _line_rate(
     Each radius's share takes the wear rate of its case's transition and curve, the
     tangent share the mean rate over the cases' tangent sections (assumption: a curve's
     transitions belong to its share; the case lengths, which keep whole transitions,
-    are only what is simulated).
+    are only what is simulated). With ``band``, the rates with the map's lower and upper
+    coefficients (shape (2, grid)).
     """
-    tangent = np.mean([np.asarray(o["tangent_per_m"]) for o in outputs], axis=0)
+    pre = "band_" if band else ""
+    tangent = np.mean([np.asarray(o[pre + "tangent_per_m"]) for o in outputs], axis=0)
     pairs = zip(cases, outputs, strict=True)
-    curves = sum(c.share * np.asarray(o["depth_per_m"]) for c, o in pairs)
+    curves = sum(c.share * np.asarray(o[pre + "depth_per_m"]) for c, o in pairs)
     return track.PAPER_TANGENT_SHARE * tangent + curves
 
 
@@ -453,7 +503,16 @@ def run_cycle(
         folder.mkdir(parents=True, exist_ok=True)
         _resume(folder, result)
     own = executor is None
-    pool = ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
+    # Spawned, not forked: a forked child inherits the parent's rayon thread pool without
+    # its threads, and the first parallel call in the child would wait for them forever.
+    pool = (
+        ProcessPoolExecutor(
+            max_workers=workers or os.cpu_count() or 1,
+            mp_context=multiprocessing.get_context("spawn"),
+        )
+        if own
+        else executor
+    )
     km = round(cfg.total_distance / 1e3)
     bar = _Progress(km, "railwear cycle (km)", progress)
 
@@ -523,7 +582,10 @@ def _one_step(
         per_m = _line_rate(cases, [outputs[(car, c.name)] for c in cases])
         if cfg.max_step_depth is not None and per_m.max() > 0:
             distance = min(distance, cfg.max_step_depth / float(per_m.max()))
-        depth = _smoothed(per_m * distance, float(grid[1] - grid[0]), cfg.smoothing)
+        ds = float(grid[1] - grid[0])
+        depth = _smoothed(per_m * distance, ds, cfg.smoothing)
+        band_per_m = _line_rate(cases, [outputs[(car, c.name)] for c in cases], band=True)
+        band = np.array([_smoothed(b * distance, ds, cfg.smoothing) for b in band_per_m])
         prof = result.profiles[car][-1]
         try:
             worn = prof.worn(grid, depth)
@@ -537,7 +599,9 @@ def _one_step(
         gear_keys = outputs[(car, cases[0].name)]["gear"].keys()
         gear = {k: np.array([outputs[(car, c.name)]["gear"][k] for c in cases]) for k in gear_keys}
         case_depth = np.array([outputs[(car, c.name)]["depth_per_m"] for c in cases])
-        result.steps[car].append(StepResult(start + distance, depth, energy, gear, case_depth))
+        result.steps[car].append(
+            StepResult(start + distance, depth, energy, gear, case_depth, band)
+        )
         result.mileage[car].append(start + distance)
         result.profiles[car].append(worn)
         problem = _flange_check(worn)
@@ -563,6 +627,7 @@ def _checkpoint(folder: Path, result: CycleResult) -> None:
         data[f"{car}/energy"] = np.array([s.energy for s in steps]).reshape(len(steps), -1)
         if steps:
             data[f"{car}/case_depth"] = np.array([s.case_depth for s in steps])
+            data[f"{car}/band_depth"] = np.array([s.band_depth for s in steps])
         for k in steps[0].gear if steps else ():
             data[f"{car}/gear/{k}"] = np.array([s.gear[k] for s in steps])
     data["stopped"] = np.array(result.stopped)
@@ -576,6 +641,18 @@ def _resume(folder: Path, result: CycleResult) -> None:
     path = folder / "checkpoint.npz"
     if not path.exists():
         return
+    try:
+        _load_checkpoint(path, result)
+    except (OSError, ValueError, KeyError, IndexError, zipfile.BadZipFile) as exc:
+        if isinstance(exc, InvalidArgumentError):
+            raise
+        raise InvalidArgumentError(
+            f"{path} is not a readable railwear checkpoint ({exc}): use another --out or delete it",
+            argument="out",
+        ) from exc
+
+
+def _load_checkpoint(path: Path, result: CycleResult) -> None:
     with np.load(path) as d:
         if json.loads(str(d["config"])) != json.loads(json.dumps(asdict(result.config))):
             raise InvalidArgumentError(
@@ -599,6 +676,7 @@ def _resume(folder: Path, result: CycleResult) -> None:
             gear_keys = [k.split("/")[-1] for k in d.files if k.startswith(f"{car}/gear/")]
             depth, energy = d[f"{car}/depth"], d[f"{car}/energy"]
             cd = d[f"{car}/case_depth"] if f"{car}/case_depth" in d.files else None
+            bd = d[f"{car}/band_depth"] if f"{car}/band_depth" in d.files else None
             result.steps[car] = [
                 StepResult(
                     result.mileage[car][i + 1],
@@ -606,6 +684,7 @@ def _resume(folder: Path, result: CycleResult) -> None:
                     energy[i],
                     {k: d[f"{car}/gear/{k}"][i] for k in gear_keys},
                     None if cd is None else cd[i],
+                    None if bd is None else bd[i],
                 )
                 for i in range(depth.shape[0])
             ]

@@ -12,6 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
+from railwear.results import PAPER  # noqa: E402
+
 if TYPE_CHECKING:
     from railwear.cycle import CycleResult
 
@@ -272,16 +274,27 @@ def cycle_figures(result: CycleResult, out: Path) -> list[Path]:
         ax.legend(fontsize=7)
         ax.grid(True, alpha=0.3)
     paths.append(_save(fig, out / "tread_wear.png"))
-    # Fig. 12: maximum depth against mileage.
+    # Fig. 12: maximum depth against mileage, with the band of the map's lower and upper
+    # coefficients.
     fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
     for car in cfg.cars:
         total = result.total_depth(car)
-        ax.plot(
-            np.array(result.mileage[car]) / 1e6,
+        miles = np.array(result.mileage[car]) / 1e6
+        (line,) = ax.plot(
+            miles,
             np.concatenate([[0.0], total.max(axis=1) if total.size else []]) * 1e3,
             "o-",
+            ms=3,
             label=car,
         )
+        band = result.total_band(car)
+        if band.size:
+            lo, hi = (np.concatenate([[0.0], band[:, i].max(axis=1)]) * 1e3 for i in (0, 1))
+            ax.fill_between(miles, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
+        paper = PAPER.get(f"max_depth_210k_{car}")
+        if isinstance(paper, float):
+            ax.plot([210.0], [paper * 1e3], "*", ms=10, color=line.get_color())
+    ax.plot([], [], "k*", label="paper (simulation), 21e4 km")
     ax.set_xlabel("mileage (1000 km)")
     ax.set_ylabel("maximum wear depth (mm)")
     ax.grid(True, alpha=0.3)

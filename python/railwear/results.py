@@ -61,6 +61,7 @@ def write(result: CycleResult, path: str | Path) -> Path:
     depth = np.full((len(cars), n_step, result.grid.size), nan)
     prof = np.full((len(cars), n_step, PROFILE_Y.size), nan)
     energy = np.full((len(cars), n_step, n_case), nan)
+    max_band = np.full((len(cars), n_step, 2), nan)
     gear = {k: np.full((n_step, n_case), nan) for k in GEAR_INDICES}
     for i, car in enumerate(cars):
         m = result.mileage[car]
@@ -68,6 +69,10 @@ def write(result: CycleResult, path: str | Path) -> Path:
         total = result.total_depth(car)
         depth[i, 0] = 0.0
         depth[i, 1 : 1 + total.shape[0]] = total
+        band = result.total_band(car)
+        if band.size:
+            max_band[i, 0] = 0.0
+            max_band[i, 1 : 1 + band.shape[0]] = band.max(axis=2)
         for k, p in enumerate(result.profiles[car]):
             inside = (PROFILE_Y >= p.y[0]) & (PROFILE_Y <= p.y[-1])
             prof[i, k, inside] = p.z_at(PROFILE_Y[inside])
@@ -88,6 +93,7 @@ def write(result: CycleResult, path: str | Path) -> Path:
         f.createDimension("s", result.grid.size)
         f.createDimension("y", PROFILE_Y.size)
         f.createDimension("case", n_case)
+        f.createDimension("bound", 2)
 
         def var(name: str, dims: tuple[str, ...], data: FloatArray, units: str, long: str) -> None:
             v = f.createVariable(name, "d", dims)
@@ -101,6 +107,13 @@ def write(result: CycleResult, path: str | Path) -> Path:
         var("mileage", ("car", "step"), mileage, "m", "mileage at the end of each step")
         var("wear_depth", ("car", "step", "s"), depth, "m", "accumulated wear depth")
         var("max_depth", ("car", "step"), np.nanmax(depth, axis=2), "m", "maximum wear depth")
+        var(
+            "max_depth_band",
+            ("car", "step", "bound"),
+            max_band,
+            "m",
+            "maximum wear depth with the wear map's lower and upper coefficients",
+        )
         var("profile_z", ("car", "step", "y"), prof, "m", "wheel profile height above taping line")
         var(
             "contact_energy",
@@ -135,22 +148,29 @@ def summary_markdown(result: CycleResult) -> str:
         "# railwear cycle summary",
         "",
         f"Cars: {', '.join(cfg.cars)}; steps of {cfg.step_distance / 1e3:.0f} km up to "
-        f"{cfg.total_distance / 1e3:.0f} km; {cfg.spectrum} irregularities (seed {cfg.seed}); "
+        f"{cfg.total_distance / 1e3:.0f} km; {cfg.spectrum} irregularities x "
+        f"{cfg.irregularity_scale:g} (seed {cfg.seed}); slip model {cfg.slip_model}; "
         f"wear map: {cfg.wear_map}.",
         "",
         f"Ended: {result.stopped or 'completed'}.",
         "",
-        "| car | mileage (km) | max wear depth (mm) | paper after 210,000 km (mm) |",
-        "|---|---|---|---|",
+        "| car | mileage (km) | max wear depth (mm) | band: map's lower to upper K (mm) "
+        "| paper after 210,000 km (mm) |",
+        "|---|---|---|---|---|",
     ]
     depth = {}
     for car in cfg.cars:
         total = result.total_depth(car)
         d = float(total[-1].max()) if total.size else 0.0
         depth[car] = d
+        band = result.total_band(car)
+        lo, hi = (float(band[-1, i].max()) * 1e3 for i in (0, 1)) if band.size else (d, d)
         paper = PAPER.get(f"max_depth_210k_{car}")
         ref = f"{paper * 1e3:.2f}" if paper else "-"
-        lines.append(f"| {car} | {result.mileage[car][-1] / 1e3:.0f} | {d * 1e3:.3f} | {ref} |")
+        lines.append(
+            f"| {car} | {result.mileage[car][-1] / 1e3:.0f} | {d * 1e3:.3f} "
+            f"| {lo:.3f} to {hi:.3f} | {ref} |"
+        )
     if "motor" in depth and "unpowered" in depth and depth["unpowered"] > 0:
         ratio = 100 * (depth["motor"] / depth["unpowered"] - 1)
         lines += [

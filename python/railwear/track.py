@@ -997,6 +997,26 @@ class Irregularities:
         z = np.zeros(n)
         return cls(np.arange(n) * dx, z, z, z, z, period=n * dx)
 
+    def scaled(self, factor: float) -> Irregularities:
+        """Return the irregularities with every component multiplied by ``factor``.
+
+        The PSD of the result is ``factor**2`` times that of the original: the way to
+        set a line's irregularity level against a measured quantity.
+
+        Parameters
+        ----------
+        factor
+            Amplitude factor, >= 0.
+
+        Returns
+        -------
+        Irregularities
+
+        """
+        f = _number("factor", factor, minimum=0.0)
+        parts = (getattr(self, c) * f for c in COMPONENTS)
+        return Irregularities(self.s, *parts, period=self.period)
+
     @property
     def cross_level_angle(self) -> FloatArray:
         """Cross-level as an angle, rad: ``cross_level / RAIL_SPACING`` (left up positive)."""
