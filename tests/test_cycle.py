@@ -75,11 +75,35 @@ def test_resume_after_a_kill(uninterrupted, tmp_path):
         assert proc.poll() is None, "the run ended before its first checkpoint"
         assert time.monotonic() < deadline
         time.sleep(0.2)
+    workers = _children(proc.pid)
+    assert workers, "the run has its pool (and resource tracker) by its first checkpoint"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
+    # The killed run's pool workers follow it instead of waiting on their queue.
+    deadline = time.monotonic() + 10
+    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not any(_alive(w) for w in workers)
     with ThreadPoolExecutor(2) as pool:
         resumed = cycle.run_cycle(SMALL, tmp_path, executor=pool, progress=False)
     np.testing.assert_array_equal(resumed.total_depth("unpowered"), full.total_depth("unpowered"))
+
+
+def _children(pid: int) -> list[int]:
+    path = f"/proc/{pid}/task/{pid}/children"
+    try:
+        with open(path) as f:
+            return [int(x) for x in f.read().split()]
+    except OSError:
+        return []
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().split()[2] != "Z"
+    except OSError:
+        return False
 
 
 def test_a_checkpoint_of_another_configuration_is_refused(uninterrupted):
@@ -99,6 +123,7 @@ def test_bad_configuration_names_the_field():
         (cycle.CycleConfig(irregularity_scale=-1.0), "irregularity_scale"),
         (cycle.CycleConfig(irregularity_scale=float("nan")), "irregularity_scale"),
         (cycle.CycleConfig(friction=0.0), "friction"),
+        (cycle.CycleConfig(wear_law="guess"), "wear_law"),
     ]:
         with pytest.raises(InvalidArgumentError) as info:
             bad.validate()
@@ -139,3 +164,33 @@ def test_the_motor_car_wears_deeper_than_the_unpowered_car():
         r = cycle.run_cycle(cfg, None, executor=pool, progress=False)
     motor, unpowered = (float(r.total_depth(c)[-1].max()) for c in ("motor", "unpowered"))
     assert motor > 1.1 * unpowered > 0
+
+
+def test_the_t_gamma_law_runs_the_cycle_without_a_band(tmp_path):
+    cfg = cycle.CycleConfig(
+        cars=("unpowered",), total_distance=1500e3, case_length=200.0, wear_law="t-gamma"
+    )
+    with ThreadPoolExecutor(2) as pool:
+        r = cycle.run_cycle(cfg, tmp_path, executor=pool, progress=False)
+        again = cycle.run_cycle(cfg, tmp_path, executor=pool, progress=False)
+    depth = r.total_depth("unpowered")
+    assert depth.shape == (1, r.grid.size) and depth.max() > 0
+    assert r.total_band("unpowered").size == 0
+    np.testing.assert_array_equal(again.total_depth("unpowered"), depth)
+
+
+def test_a_cycle_stops_with_a_report_when_the_flange_leaves_its_limits():
+    # FASTSIM's own sliding distance wears about 30 times faster; in steps of 100,000 km
+    # the tread sinks by centimetres and the flange height passes EN 15313's 36 mm.
+    cfg = cycle.CycleConfig(
+        cars=("unpowered",),
+        total_distance=1e9,
+        step_distance=1e8,
+        case_length=200.0,
+        slip_model="local",
+    )
+    with ThreadPoolExecutor(2) as pool:
+        r = cycle.run_cycle(cfg, None, executor=pool, progress=False)
+    assert r.stopped.startswith("unpowered car at ")
+    assert "Sh" in r.stopped or "invalid" in r.stopped
+    assert r.mileage["unpowered"][-1] < cfg.total_distance

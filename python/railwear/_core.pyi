@@ -179,7 +179,7 @@ def wear_accumulate(
     s0: float,
     ds: float,
     n: int,
-) -> tuple[_F, dict[str, float | int]]: ...
+) -> tuple[_F, dict[str, float | int | _F]]: ...
 def wear_coefficient(
     pressure: _F,
     slip_velocity: _F,

@@ -24,6 +24,7 @@ import math
 import multiprocessing
 import os
 import sys
+import threading
 import time
 import zipfile
 from collections.abc import Callable, Sequence
@@ -94,6 +95,9 @@ class CycleConfig:
     case_length
         If set, each track case is shortened to this length, m (for quick runs); the
         case weights are kept.
+    wear_law
+        ``"archard"`` (the paper's: Archard with Jendel's map) or ``"t-gamma"`` (the USFD
+        wear function of the contact patch energy per area; no band).
     wear_map
         Jendel coefficients: ``"paper"`` (the medians), ``"lower"`` or ``"upper"``.
     slip_model
@@ -130,6 +134,7 @@ class CycleConfig:
     seed: int = 1
     friction: float = vehicle.FRICTION
     case_length: float | None = None
+    wear_law: str = "archard"
     wear_map: str = "paper"
     slip_model: str = "rigid-sliding"
     smoothing: float = 0.004
@@ -176,6 +181,8 @@ class CycleConfig:
             raise InvalidArgumentError(
                 "`slip_model` must be rigid, local or rigid-sliding", argument="slip_model"
             )
+        if self.wear_law not in ("archard", "t-gamma"):
+            raise InvalidArgumentError("`wear_law` must be archard or t-gamma", argument="wear_law")
         if self.wear_map not in ("paper", "lower", "upper"):
             raise InvalidArgumentError(
                 "`wear_map` must be paper, lower or upper", argument="wear_map"
@@ -293,9 +300,17 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     on_tangent = keep & (r.position + vehicle.CAR_HALF_LENGTH < case.tangent_length)
     on_curve = keep & ~on_tangent
 
-    def rate(mask: npt.NDArray[np.bool_], law: wear.JendelMap) -> FloatArray:
+    law: wear.Law = (
+        getattr(wear.JendelMap, cfg.wear_map)() if cfg.wear_law == "archard" else "t-gamma"
+    )
+    # The band: the same contacts worn with each region's lower and upper coefficient,
+    # from the region depths of the one pass (the dynamics do not depend on K).
+    bounds = [wear.JendelMap.lower(), wear.JendelMap.upper()] if cfg.wear_law == "archard" else []
+
+    def rate(mask: npt.NDArray[np.bool_]) -> FloatArray:
+        """Wear per metre of running on the samples of ``mask``: the law's, then the band."""
         if mask.sum() < 2:
-            return np.zeros(grid.size)
+            return np.zeros((1 + len(bounds), grid.size))
         distance = float(r.position[mask][-1] - r.position[mask][0]) + r.speed * dt_sample
         w = wear.accumulate(
             r.normal[mask],
@@ -314,8 +329,9 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             mu=cfg.friction,
             regime_velocity=cfg.slip_model,  # type: ignore[arg-type]
         )
+        depths = [np.asarray(w.depth)] + [w.depth_with(m) for m in bounds]
         # Per metre of running, averaged over the car's wheels.
-        return np.asarray(w.depth) / (distance * wheels)
+        return np.array(depths) / (distance * wheels)
 
     # Contact patch energy (Eq. 4) of each wheel of the leading wheelset (its contacts
     # summed), averaged over the samples in which the wheel touches the rail.
@@ -332,11 +348,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             "stress_std": float(g["stress_hertz_std"].mean()),
             "stress_max": float(g["stress_hertz_max"].max()),
         }
-    # The band: the same contacts worn with each region's lower and upper coefficient
-    # (the dynamics do not depend on K).
-    maps = [getattr(wear.JendelMap, name)() for name in (cfg.wear_map, "lower", "upper")]
-    tangent = np.array([rate(on_tangent, m) for m in maps])
-    curve = np.array([rate(on_curve, m) for m in maps])
+    tangent, curve = rate(on_tangent), rate(on_curve)
     return {
         "tangent_per_m": tangent[0],
         "depth_per_m": curve[0],
@@ -509,6 +521,8 @@ def run_cycle(
         ProcessPoolExecutor(
             max_workers=workers or os.cpu_count() or 1,
             mp_context=multiprocessing.get_context("spawn"),
+            initializer=_exit_with_parent,
+            initargs=(os.getpid(),),
         )
         if own
         else executor
@@ -542,6 +556,21 @@ def run_cycle(
 
         results.write(result, folder / "cycle.nc")
     return result
+
+
+def _exit_with_parent(parent: int) -> None:
+    """Start a watchdog in a pool worker: exit when the run that started it is gone.
+
+    A run killed (SIGKILL) leaves its idle workers blocked on their queue for ever; the
+    watchdog ends them within a second of the parent's death.
+    """
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="railwear-parent-watch").start()
 
 
 def _one_step(
@@ -586,6 +615,7 @@ def _one_step(
         depth = _smoothed(per_m * distance, ds, cfg.smoothing)
         band_per_m = _line_rate(cases, [outputs[(car, c.name)] for c in cases], band=True)
         band = np.array([_smoothed(b * distance, ds, cfg.smoothing) for b in band_per_m])
+        band = band if band.size else None
         prof = result.profiles[car][-1]
         try:
             worn = prof.worn(grid, depth)
@@ -627,7 +657,9 @@ def _checkpoint(folder: Path, result: CycleResult) -> None:
         data[f"{car}/energy"] = np.array([s.energy for s in steps]).reshape(len(steps), -1)
         if steps:
             data[f"{car}/case_depth"] = np.array([s.case_depth for s in steps])
-            data[f"{car}/band_depth"] = np.array([s.band_depth for s in steps])
+            bands = [s.band_depth for s in steps]
+            if all(b is not None for b in bands):
+                data[f"{car}/band_depth"] = np.array(bands)
         for k in steps[0].gear if steps else ():
             data[f"{car}/gear/{k}"] = np.array([s.gear[k] for s in steps])
     data["stopped"] = np.array(result.stopped)

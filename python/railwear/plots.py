@@ -292,9 +292,10 @@ def cycle_figures(result: CycleResult, out: Path) -> list[Path]:
             lo, hi = (np.concatenate([[0.0], band[:, i].max(axis=1)]) * 1e3 for i in (0, 1))
             ax.fill_between(miles, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
         paper = PAPER.get(f"max_depth_210k_{car}")
-        if isinstance(paper, float):
+        # The paper's end points, where the run comes near them (not on quick runs).
+        if isinstance(paper, float) and miles[-1] > 100.0:
             ax.plot([210.0], [paper * 1e3], "*", ms=10, color=line.get_color())
-    ax.plot([], [], "k*", label="paper (simulation), 21e4 km")
+            ax.plot([], [], "*", color=line.get_color(), label=f"paper, {car}, 21e4 km")
     ax.set_xlabel("mileage (1000 km)")
     ax.set_ylabel("maximum wear depth (mm)")
     ax.grid(True, alpha=0.3)

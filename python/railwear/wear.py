@@ -368,6 +368,11 @@ class WearResult:
         Wear volume that fell outside the grid, m**3 (not in ``depth``).
     contacts
         Number of samples in contact.
+    region_depth
+        Archard: the depth per region of the map (K1 to K4) with K = 1, shape (4, n), m;
+        shape (0, n) for the T-gamma law.
+    law
+        The law the wear was accumulated with.
 
     """
 
@@ -379,6 +384,42 @@ class WearResult:
     contact_time: float
     off_grid_volume: float
     contacts: int
+    region_depth: FloatArray
+    law: Law
+
+    def depth_with(self, law: JendelMap) -> FloatArray:
+        """Return the depth the same contacts wear with another map's coefficients.
+
+        Archard's depth is linear in K and the contact fields do not depend on it, so
+        ``sum_r K_r region_depth_r`` is exact for any map with the same region boundaries
+        (the paper's, lower and upper maps share them).
+
+        Parameters
+        ----------
+        law
+            A map with the boundaries of :attr:`law`.
+
+        Returns
+        -------
+        numpy.ndarray
+            Depth at each grid point, m.
+
+        Raises
+        ------
+        InvalidArgumentError
+            The wear was accumulated with the T-gamma law, or the boundaries differ.
+
+        """
+        if not isinstance(self.law, JendelMap) or self.region_depth.shape[0] != 4:
+            raise InvalidArgumentError("the T-gamma law has no wear-map regions", argument="law")
+        own, other = self.law, law
+        if (own.pressure_ratio, own.v1, own.v2) != (other.pressure_ratio, other.v1, other.v2):
+            raise InvalidArgumentError(
+                "the map's region boundaries differ from those the wear was accumulated with",
+                argument="law",
+            )
+        k, _, _, _ = other._args()
+        return np.asarray(k) @ self.region_depth
 
 
 def wheel_lateral_sign(wheels: int) -> FloatArray:
@@ -495,6 +536,7 @@ def accumulate(
     except InvalidArgumentError as exc:
         raise _renamed(exc) from None
     t = totals["contact_time"]
+    regions = np.asarray(totals["region_depth"]).reshape(-1, len(depth))
     return WearResult(
         depth=depth,
         volume=totals["volume"],
@@ -504,6 +546,8 @@ def accumulate(
         contact_time=t,
         off_grid_volume=totals["off_grid_volume"],
         contacts=int(totals["contacts"]),
+        region_depth=regions,
+        law=JendelMap.paper() if law is None else law,
     )
 
 

@@ -568,6 +568,9 @@ struct Scratch {
     sy: Vec<f64>,
     /// Per-strip slip state of the tail recursion.
     tail_slip: Vec<bool>,
+    /// Archard: per-strip passage depth per region of the map with K = 1 (index
+    /// `4 j + region`), from which any map with the same boundaries follows linearly.
+    regions: Vec<f64>,
 }
 
 impl Scratch {
@@ -580,6 +583,7 @@ impl Scratch {
             sx: vec![0.0; n],
             sy: vec![0.0; n],
             tail_slip: vec![false; grid.ny],
+            regions: vec![0.0; 4 * grid.ny],
         }
     }
 }
@@ -609,6 +613,7 @@ fn patch_into(
         sx: csx,
         sy: csy,
         tail_slip,
+        regions,
     } = scratch;
     let (depth, cpx, cpy) = (&mut depth[..ny], &mut cpx[..nx * ny], &mut cpy[..nx * ny]);
     let (csx, csy) = (&mut csx[..nx * ny], &mut csy[..nx * ny]);
@@ -645,6 +650,8 @@ fn patch_into(
         let row = j * nx;
         // Σ K p |Δs| (Archard, Pa m) or Σ |p_t · Δs| (T-gamma, J/m²).
         let mut acc = 0.0;
+        let strip_regions = &mut regions[4 * j..4 * j + 4];
+        strip_regions.fill(0.0);
         // The leading edge counts as sliding: there the traction and its bound are 0.
         let mut was_slipping = true;
         for i in 0..nx {
@@ -691,7 +698,9 @@ fn patch_into(
                 } else {
                     pj * (mean * disp + l_slip * gj * corr).max(0.0)
                 };
-                acc += map.coefficient(pressure, v_slip, h) * work;
+                let r = map.region(pressure, v_slip, h);
+                strip_regions[r] += work;
+                acc += map.k[r] * work;
             } else {
                 // Frictional work per unit area of the strip's material per passage.
                 acc += (cpx[row + i] * sx + cpy[row + i] * sy).abs() * step;
@@ -757,7 +766,9 @@ fn patch_into(
                 } else {
                     pj * (mean * disp + l_slip * gj * corr).max(0.0)
                 };
-                *depth_j += map.coefficient(pj * mean, v_slip, h) * work;
+                let r = map.region(pj * mean, v_slip, h);
+                regions[4 * j + r] += work;
+                *depth_j += map.k[r] * work;
             } else {
                 // Mean traction over the sub-interval, times the slip displacement.
                 *depth_j += 0.5 * ((tpx * tpx + tpy * tpy).sqrt() + g) * disp;
@@ -773,6 +784,9 @@ fn patch_into(
             for d in depth.iter_mut() {
                 *d *= inv_h; // Pa m / Pa = m
                 sum += *d;
+            }
+            for r in regions[..4 * ny].iter_mut() {
+                *r *= inv_h;
             }
             sum * dy
         }
@@ -1004,6 +1018,11 @@ impl WearSamples<'_> {
 pub struct WearAccumulation {
     /// Circumferentially averaged wear depth at each point of the profile grid, m.
     pub depth: Vec<f64>,
+    /// Archard: the same per region of the map (K1 to K4) with K = 1, region-major
+    /// (`region_depth[r n + i]`, 4n values; empty for T-gamma). The depth of any map with
+    /// the same region boundaries is `Σ_r K_r region_depth_r` (the dynamics and the
+    /// contact fields do not depend on K): one pass gives the band of the coefficients.
+    pub region_depth: Vec<f64>,
     /// Total wear volume, m³: Σ_k volume_rate_k V_k dt_k (including any part deposited
     /// off the grid).
     pub volume: f64,
@@ -1022,15 +1041,17 @@ pub struct WearAccumulation {
 }
 
 impl WearAccumulation {
-    fn zeroed(n: usize) -> Self {
+    fn zeroed(n: usize, regions: bool) -> Self {
         Self {
             depth: vec![0.0; n],
+            region_depth: vec![0.0; if regions { 4 * n } else { 0 }],
             ..Self::default()
         }
     }
 
     fn reset(&mut self) {
         self.depth.fill(0.0);
+        self.region_depth.fill(0.0);
         self.volume = 0.0;
         self.off_grid_volume = 0.0;
         self.work = 0.0;
@@ -1041,6 +1062,9 @@ impl WearAccumulation {
 
     fn add(&mut self, other: &Self) {
         for (d, o) in self.depth.iter_mut().zip(&other.depth) {
+            *d += o;
+        }
+        for (d, o) in self.region_depth.iter_mut().zip(&other.region_depth) {
             *d += o;
         }
         self.volume += other.volume;
@@ -1116,16 +1140,20 @@ pub fn wear_accumulate(
     }
     let quad = Quadrature::new(settings.grid, settings.bound);
     let chunks = n.div_ceil(CHUNK);
-    // Tasks per wave: the memory for their grids stays near 32 MB whatever the grid size;
-    // the wave size does not change the result (the chunks are summed in order).
-    let wave = ((1usize << 22) / grid.n).clamp(2, 64).min(chunks.max(1));
+    let regions = matches!(settings.law, WearLaw::Archard(_));
+    // Tasks per wave: the memory for their grids (depth and the four region depths)
+    // stays near 32 MB whatever the grid size; the wave size does not change the result
+    // (the chunks are summed in order).
+    let wave = ((1usize << 22) / (5 * grid.n))
+        .clamp(2, 64)
+        .min(chunks.max(1));
     let mut tasks: Vec<Task> = (0..wave)
         .map(|_| Task {
-            acc: WearAccumulation::zeroed(grid.n),
+            acc: WearAccumulation::zeroed(grid.n, regions),
             scratch: Scratch::new(settings.grid),
         })
         .collect();
-    let mut total = WearAccumulation::zeroed(grid.n);
+    let mut total = WearAccumulation::zeroed(grid.n, regions);
     let mut c0 = 0;
     while c0 < chunks {
         let m = wave.min(chunks - c0);
@@ -1148,7 +1176,7 @@ pub fn wear_accumulate(
     }
     // The bins hold depth x width (m²): divide by the bin width.
     let inv_ds = 1.0 / grid.ds;
-    for d in &mut total.depth {
+    for d in total.depth.iter_mut().chain(total.region_depth.iter_mut()) {
         *d *= inv_ds;
     }
     Ok(total)
@@ -1181,21 +1209,26 @@ fn accumulate_one(
     let sc = samples.position[k];
     let acc = &mut task.acc;
     let mut off = 0.0;
-    for (j, &d) in task.scratch.depth.iter().enumerate() {
-        if d == 0.0 {
+    for (j, &d) in task.scratch.depth.iter().enumerate().take(ny) {
+        let strip = &task.scratch.regions[4 * j..4 * j + 4];
+        // A region with K = 0 wears nothing in `depth` but still has its region depth.
+        if d == 0.0 && strip.iter().all(|&w| w == 0.0) {
             continue;
         }
         let y = p.b * (-1.0 + (2 * j + 1) as f64 / ny as f64);
         let centre = sc + sign * y;
         // Mean depth increment x strip width, m².
         let amount = d * fraction * dy;
-        off += deposit(
-            &mut acc.depth,
-            grid,
-            centre - 0.5 * dy,
-            centre + 0.5 * dy,
-            amount,
-        );
+        let (lo, hi) = (centre - 0.5 * dy, centre + 0.5 * dy);
+        off += deposit(&mut acc.depth, grid, lo, hi, amount);
+        if !acc.region_depth.is_empty() {
+            for (r, &dr) in strip.iter().enumerate() {
+                if dr != 0.0 {
+                    let sums = &mut acc.region_depth[r * grid.n..(r + 1) * grid.n];
+                    deposit(sums, grid, lo, hi, dr * fraction * dy);
+                }
+            }
+        }
     }
     acc.off_grid_volume += off * circumference;
     acc.volume += t.volume_rate * rolled;
@@ -1362,6 +1395,35 @@ mod tests {
         assert_eq!(acc.contacts, n - n.div_ceil(7));
         let again = wear_accumulate(&samples, &set, &g).unwrap();
         assert_eq!(acc, again);
+
+        // The region depths rebuild this map's depth and give any map with the same
+        // boundaries without another pass.
+        let combine = |map: &JendelMap, i: usize| -> f64 {
+            (0..4)
+                .map(|r| map.k[r] * acc.region_depth[r * g.n + i])
+                .sum()
+        };
+        let used = (0..4)
+            .filter(|r| {
+                acc.region_depth[r * g.n..(r + 1) * g.n]
+                    .iter()
+                    .any(|&d| d > 0.0)
+            })
+            .count();
+        assert!(used >= 2, "the samples should reach K2 and K3");
+        let lower = wear_accumulate(
+            &samples,
+            &settings(WearLaw::Archard(JendelMap::lower()), 20, 20),
+            &g,
+        )
+        .unwrap();
+        let scale = acc.depth.iter().cloned().fold(0.0, f64::max);
+        for i in 0..g.n {
+            assert!((combine(&JendelMap::paper(), i) - acc.depth[i]).abs() <= 1e-12 * scale);
+            assert!((combine(&JendelMap::lower(), i) - lower.depth[i]).abs() <= 1e-12 * scale);
+        }
+        let tg = wear_accumulate(&samples, &settings(WearLaw::TGamma, 20, 20), &g).unwrap();
+        assert!(tg.region_depth.is_empty());
 
         let mut bad = xi.clone();
         bad[1234] = f64::NAN;

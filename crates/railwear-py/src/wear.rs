@@ -242,6 +242,8 @@ fn wear_accumulate<'py>(
     d.set_item("energy_time", acc.energy_time)?;
     d.set_item("contact_time", acc.contact_time)?;
     d.set_item("contacts", acc.contacts)?;
+    // Region-major, 4 n values (Archard) or none (T-gamma).
+    d.set_item("region_depth", PyArray1::from_vec(py, acc.region_depth))?;
     Ok((PyArray1::from_vec(py, acc.depth), d))
 }
 
