@@ -285,3 +285,16 @@ def test_refuses_unphysical_mountings_and_units():
         with pytest.raises(InvalidArgumentError) as info:
             geometry.contact_table(w, r, **{name: "x"})
         assert info.value.argument == name
+
+
+def test_klingel_refuses_a_delta_r_that_does_not_restore():
+    # A hollow worn tread can have delta_r of the wrong sign near the centre (negative
+    # conicity): there is no kinematic oscillation, which must be said, not divided by 0.
+    from railwear.geometry import _klingel
+
+    def outward(y):
+        return -0.1 * np.asarray(y)
+
+    with pytest.raises(InvalidArgumentError) as info:
+        _klingel(outward, 1.0 / (0.75 * 0.46), 0.002, 0.46, 0.75, (-0.01, 0.01))
+    assert info.value.argument == "amplitudes" and "restore" in str(info.value)

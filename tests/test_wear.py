@@ -413,6 +413,31 @@ def test_t_gamma_accumulates_too():
     assert r.volume > 0 and deposited == pytest.approx(r.volume, rel=1e-9)
 
 
+def test_region_depths_give_any_map_with_the_same_boundaries():
+    s = random_samples(5000, seed=3)
+    paper = wear.accumulate(**s, dt=2e-3, grid=GRID)
+    assert paper.region_depth.shape == (4, GRID.n)
+    assert (paper.region_depth.max(axis=1) > 0).sum() >= 2
+    scale = paper.depth.max()
+    np.testing.assert_allclose(
+        paper.depth_with(wear.JendelMap.paper()), paper.depth, atol=1e-12 * scale
+    )
+    for name in ("lower", "upper"):
+        law = getattr(wear.JendelMap, name)()
+        direct = wear.accumulate(**s, dt=2e-3, grid=GRID, law=law)
+        np.testing.assert_allclose(paper.depth_with(law), direct.depth, atol=1e-12 * scale)
+    lo, hi = (paper.depth_with(getattr(wear.JendelMap, n)()) for n in ("lower", "upper"))
+    assert np.all(lo <= paper.depth) and np.all(paper.depth <= hi)
+    other = wear.JendelMap(k=(1e-2, 1e-4, 1e-3, 1e-4), v1=0.3)
+    with pytest.raises(InvalidArgumentError) as info:
+        paper.depth_with(other)
+    assert info.value.argument == "law"
+    tg = wear.accumulate(**s, dt=2e-3, grid=GRID, law="t-gamma")
+    assert tg.region_depth.shape[0] == 0
+    with pytest.raises(InvalidArgumentError):
+        tg.depth_with(wear.JendelMap.paper())
+
+
 # (f) bad input ----------------------------------------------------------------------------
 
 

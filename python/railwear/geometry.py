@@ -388,12 +388,21 @@ def _klingel(drf, k: float, amp: float, r0: float, e0: float, span: tuple[float,
 
     far_turning_point.direction = 1.0  # the lateral velocity rises through zero there
     far_turning_point.terminal = True
+    # Released at amp, the wheelset must first move back towards the centre: where
+    # delta_r has the wrong sign (a hollow worn tread) it drifts outwards instead.
+    if float(drf(np.array(amp))) * amp <= 0.0:
+        raise InvalidArgumentError(
+            f"no kinematic oscillation from amplitude {amp} m (delta_r does not restore "
+            "there: negative conicity)",
+            argument="amplitudes",
+            value=amp,
+        )
     # Kinematic wavelengths of real wheelsets are 10 m to a few km; 1e5 m bounds the search.
     sol = solve_ivp(
         rhs, (0.0, 1e5), [amp, 0.0], events=far_turning_point, rtol=1e-10, atol=1e-14, max_step=0.5
     )
     times = sol.t_events[0]
-    if times.size == 0:
+    if times.size == 0 or not times[0] > 0.0:
         raise InvalidArgumentError(
             f"no kinematic oscillation from amplitude {amp} m (delta_r does not restore)",
             argument="amplitudes",
