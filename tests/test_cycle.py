@@ -124,6 +124,10 @@ def test_bad_configuration_names_the_field():
         (cycle.CycleConfig(irregularity_scale=float("nan")), "irregularity_scale"),
         (cycle.CycleConfig(friction=0.0), "friction"),
         (cycle.CycleConfig(wear_law="guess"), "wear_law"),
+        (cycle.CycleConfig(car_parameters={"motor": {"yaw_damper": 1.0}}), "car_parameters"),
+        (cycle.CycleConfig(car_parameters={"motor": {"wheel_radius": -1.0}}), "car_parameters"),
+        (cycle.CycleConfig(car_parameters={"tram": {}}), "car_parameters"),
+        (cycle.CycleConfig(car_parameters={"motor": 3.0}), "car_parameters"),  # type: ignore[dict-item]
     ]:
         with pytest.raises(InvalidArgumentError) as info:
             bad.validate()

@@ -215,3 +215,34 @@ def test_flange_climbing_stops_the_run_naming_time_and_place():
     with pytest.raises(SimulationError, match="derailment quotient") as info:
         vehicle.simulate(CAR, length=v * 2.0, speed=v, initial_lateral=0.007, output_rate=200)
     assert "s = " in str(info.value) and info.value.time > 0
+
+
+def test_every_preset_number_has_a_unit_a_range_and_a_source():
+    rows = vehicle.car_parameters()
+    assert len(rows) > 60 and len({r.name for r in rows}) == len(rows)
+    for r in rows:
+        assert r.unit and len(r.source) > 10 and math.isfinite(r.value), r.name
+        assert r.value > 0 if r.positive else r.value >= 0, r.name
+    names = {r.name for r in rows}
+    assert {"carbody_mass", "yaw_damper_c1", "primary_ky", "motor_mass"} <= names
+
+
+def test_a_changed_parameter_changes_the_car_and_bad_ones_are_named():
+    heavier = vehicle.Car.preset("unpowered", {"carbody_mass": 45_862.5})
+    extra = 2000.0 * 9.81 / 8  # the preset's g (m/s**2)
+    assert heavier.static_wheel_load - CAR.static_wheel_load == pytest.approx(extra, rel=1e-9)
+    assert heavier.parameters()["carbody_mass"] == 45_862.5
+    assert heavier.overrides == (("carbody_mass", 45_862.5),)
+    # The wheels carry the extra weight in a run as well.
+    r = vehicle.simulate(heavier, length=150.0)
+    q = r.track_fz.sum(axis=2)[r.position > 75.0].mean()
+    assert q == pytest.approx(heavier.static_wheel_load, rel=5e-3)
+    for bad, name in [
+        ({"carbody_mas": 1.0}, "carbody_mas"),
+        ({"wheel_radius": -0.4}, "wheel_radius"),
+        ({"yaw_damper_knee": 0.0}, "yaw_damper_knee"),
+        ({"primary_ky": float("nan")}, "primary_ky"),
+    ]:
+        with pytest.raises(InvalidArgumentError) as info:
+            vehicle.Car.preset("motor", bad)
+        assert info.value.argument == name

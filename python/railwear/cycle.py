@@ -27,7 +27,7 @@ import sys
 import threading
 import time
 import zipfile
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -92,6 +92,10 @@ class CycleConfig:
     friction
         Wheel-rail coefficient of friction, for the dynamics and the wear model (default
         :data:`railwear.vehicle.FRICTION`).
+    car_parameters
+        Per car, preset parameters changed from their defaults, e.g.
+        ``{"motor": {"yaw_damper_c1": 1.2e6}}`` (names, units and sources:
+        :func:`railwear.vehicle.car_parameters`).
     case_length
         If set, each track case is shortened to this length, m (for quick runs); the
         case weights are kept.
@@ -133,6 +137,7 @@ class CycleConfig:
     irregularity_scale: float = 1.5
     seed: int = 1
     friction: float = vehicle.FRICTION
+    car_parameters: dict[str, dict[str, float]] = field(default_factory=dict)
     case_length: float | None = None
     wear_law: str = "archard"
     wear_map: str = "paper"
@@ -181,6 +186,28 @@ class CycleConfig:
             raise InvalidArgumentError(
                 "`slip_model` must be rigid, local or rigid-sliding", argument="slip_model"
             )
+        if not isinstance(self.car_parameters, Mapping):
+            raise InvalidArgumentError(
+                "`car_parameters` must map car names to {parameter: value}",
+                argument="car_parameters",
+            )
+        for car, overrides in self.car_parameters.items():
+            if not isinstance(overrides, Mapping):
+                raise InvalidArgumentError(
+                    f"`car_parameters` of the {car} car must be a {{parameter: value}} map",
+                    argument="car_parameters",
+                )
+            if car not in self.cars:
+                raise InvalidArgumentError(
+                    f"`car_parameters` names the car {car!r}, which is not in `cars`",
+                    argument="car_parameters",
+                )
+            try:
+                vehicle.car_parameters(overrides)
+            except InvalidArgumentError as exc:
+                raise InvalidArgumentError(
+                    f"`car_parameters` of the {car} car: {exc}", argument="car_parameters"
+                ) from exc
         if self.wear_law not in ("archard", "t-gamma"):
             raise InvalidArgumentError("`wear_law` must be archard or t-gamma", argument="wear_law")
         if self.wear_map not in ("paper", "lower", "upper"):
@@ -268,7 +295,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     and out is plain data.
     """
     cfg = CycleConfig(**task["config"])  # type: ignore[arg-type]
-    car = vehicle.Car.preset(str(task["car"]))
+    car = vehicle.Car.preset(str(task["car"]), cfg.car_parameters.get(str(task["car"])))
     case = track.TrackCase(**task["case"])  # type: ignore[arg-type]
     wheel = Profile(np.asarray(task["wheel_y"]), np.asarray(task["wheel_z"]), "wheel", "worn")
     spectrum = _SPECTRA[cfg.spectrum]()

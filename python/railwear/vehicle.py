@@ -16,7 +16,9 @@ there is none).
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -33,7 +35,9 @@ __all__ = [
     "DEFAULT_OUTPUT_RATE",
     "FRICTION",
     "Car",
+    "CarParameter",
     "VehicleResult",
+    "car_parameters",
     "simulate",
 ]
 
@@ -89,6 +93,8 @@ class Car:
         Weight per wheel, N.
     wheel_radius
         Nominal rolling radius, m.
+    overrides
+        The preset parameters changed from their defaults, ``(name, value)`` pairs.
 
     """
 
@@ -99,16 +105,25 @@ class Car:
     elements: tuple[str, ...]
     static_wheel_load: float
     wheel_radius: float
+    overrides: tuple[tuple[str, float], ...] = ()
 
     @classmethod
-    def preset(cls, kind: str) -> Car:
-        """Return the preset car ``kind``.
+    def preset(cls, kind: str, parameters: Mapping[str, float] | None = None) -> Car:
+        """Return the preset car ``kind``, with some of its parameters changed.
 
         ``"unpowered"``: the CRH380A-type trailer car, 15 bodies, 50 DOF; ``"motor"``: the
         motor car, 31 bodies, 86 DOF (traction motor housing, rotor, pinion and gearbox
-        housing per axle). Sources are stated in the Rust preset (``preset.rs``).
+        housing per axle). Every number of the presets, with its unit and source, is in
+        :func:`car_parameters`; ``parameters`` overrides any of them by name.
+
+        Raises
+        ------
+        InvalidArgumentError
+            An unknown car or parameter name, or a value out of its range (named).
+
         """
-        d = _core.car_info(kind)
+        overrides = tuple(sorted((str(k), float(v)) for k, v in (parameters or {}).items()))
+        d = _core.car_info(kind, dict(overrides))
         return cls(
             kind=kind,
             name=d["name"],
@@ -117,7 +132,40 @@ class Car:
             elements=tuple(d["elements"]),
             static_wheel_load=float(d["static_wheel_load"]),
             wheel_radius=float(d["wheel_radius"]),
+            overrides=overrides,
         )
+
+    def parameters(self) -> dict[str, float]:
+        """Return every preset parameter of this car by name (SI units)."""
+        return {row.name: row.value for row in car_parameters(dict(self.overrides))}
+
+
+class CarParameter(NamedTuple):
+    """One number of the car presets."""
+
+    name: str
+    value: float
+    unit: str
+    positive: bool
+    source: str
+
+
+def car_parameters(parameters: Mapping[str, float] | None = None) -> list[CarParameter]:
+    """Return the car presets' parameters: name, value, unit, range and source.
+
+    Parameters
+    ----------
+    parameters
+        Overrides by name, as for :meth:`Car.preset`.
+
+    Returns
+    -------
+    list of CarParameter
+        In the preset's order; ``positive`` says the value must be > 0 (else >= 0).
+
+    """
+    rows = _core.car_parameters({str(k): v for k, v in (parameters or {}).items()})
+    return [CarParameter(*row) for row in rows]
 
 
 @dataclass(frozen=True)
@@ -351,6 +399,7 @@ def simulate(
         substeps = max(1, round(step / h))
     d = _core.car_simulate(
         car.kind,
+        dict(car.overrides),
         _c(w.y),
         _c(w.z),
         _c(r.y),
@@ -379,9 +428,9 @@ def simulate(
         scalar("atol", atol),
     )
     contacts = d["contacts"]
-    fields = _core.car_info(car.kind)["contact_fields"]
+    fields = _core.car_info(car.kind, dict(car.overrides))["contact_fields"]
     per = {name: np.ascontiguousarray(contacts[..., k]) for k, name in enumerate(fields)}
-    info = _core.car_info(car.kind)
+    info = _core.car_info(car.kind, dict(car.overrides))
     gear = d["gear"]
     per.update(
         {name: np.ascontiguousarray(gear[..., k]) for k, name in enumerate(info["gear_fields"])}

@@ -92,6 +92,12 @@ pub fn vehicle_error(py: Python<'_>, err: VehicleError) -> PyErr {
             message,
             vec![("argument", attr(py, name)), ("value", attr(py, value))],
         ),
+        VehicleError::UnknownParameter(name) => raise(
+            py,
+            "InvalidArgumentError",
+            message,
+            vec![("argument", attr(py, name))],
+        ),
         VehicleError::DimensionMismatch { name, .. } => raise(
             py,
             "InvalidArgumentError",

@@ -14,7 +14,7 @@ use railwear_vehicle::car::{CarModel, CarSpec, Element};
 use railwear_vehicle::drivetrain::{
     simulate_drivetrain, Drivetrain, DrivetrainHistory, DrivetrainParams, MotorDrive,
 };
-use railwear_vehicle::preset;
+use railwear_vehicle::preset::{self, CarParameters};
 use railwear_vehicle::run::{
     run_car, CarHistory, Integration, SafetyLimits, CONTACT_FIELDS, GEAR_FIELDS, GEAR_STATISTICS,
 };
@@ -193,11 +193,37 @@ fn drivetrain_simulate<'py>(
     Ok(out)
 }
 
-/// The preset car specs by name.
-fn car_spec(py: Python<'_>, car: &str) -> PyResult<CarSpec> {
+/// The preset's parameters with the overrides of `parameters` (name -> value) applied.
+fn car_parameters_from(parameters: &Bound<'_, PyDict>) -> PyResult<CarParameters> {
+    let py = parameters.py();
+    let mut p = CarParameters::default();
+    for (key, value) in parameters.iter() {
+        let name: String = key.extract().map_err(|_| {
+            crate::errors::argument_error(
+                py,
+                "parameters",
+                "parameter names must be strings".into(),
+            )
+        })?;
+        let v: f64 = value.extract().map_err(|_| {
+            crate::errors::argument_error(
+                py,
+                "parameters",
+                format!("parameter `{name}` must be a number"),
+            )
+        })?;
+        p.set(&name, v).map_err(|e| vehicle_error(py, e))?;
+    }
+    Ok(p)
+}
+
+/// The preset car `car` built with `parameters` overriding its defaults.
+fn car_spec(car: &str, parameters: &Bound<'_, PyDict>) -> PyResult<CarSpec> {
+    let py = parameters.py();
+    let p = car_parameters_from(parameters)?;
     match car {
-        "unpowered" => Ok(preset::unpowered_crh380a()),
-        "motor" => Ok(preset::motor_crh380a()),
+        "unpowered" => Ok(preset::unpowered_with(&p)),
+        "motor" => Ok(preset::motor_with(&p)),
         other => Err(crate::errors::argument_error(
             py,
             "car",
@@ -206,10 +232,36 @@ fn car_spec(py: Python<'_>, car: &str) -> PyResult<CarSpec> {
     }
 }
 
+/// One preset parameter: name, value, unit, strictly positive, source.
+type ParameterRow = (&'static str, f64, &'static str, bool, &'static str);
+
+/// Every preset parameter: (name, value with `parameters` applied, unit, strictly
+/// positive, source).
+#[pyfunction]
+fn car_parameters(parameters: &Bound<'_, PyDict>) -> PyResult<Vec<ParameterRow>> {
+    let p = car_parameters_from(parameters)?;
+    Ok(CarParameters::TABLE
+        .iter()
+        .map(|&(name, unit, positive, source)| {
+            (
+                name,
+                p.get(name).unwrap_or(f64::NAN),
+                unit,
+                positive,
+                source,
+            )
+        })
+        .collect())
+}
+
 /// Degrees of freedom, body names and static wheel load of a preset car.
 #[pyfunction]
-fn car_info<'py>(py: Python<'py>, car: &str) -> PyResult<Bound<'py, PyDict>> {
-    let spec = car_spec(py, car)?;
+fn car_info<'py>(
+    py: Python<'py>,
+    car: &str,
+    parameters: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec = car_spec(car, parameters)?;
     let d = PyDict::new(py);
     d.set_item("name", spec.name.clone())?;
     d.set_item("dof", spec.dof())?;
@@ -245,11 +297,12 @@ fn car_info<'py>(py: Python<'py>, car: &str) -> PyResult<Bound<'py, PyDict>> {
 /// Runs a preset car on a track; returns a dict of arrays (contacts shaped
 /// (samples, wheels, 2, fields), coordinates (samples, dof)).
 #[pyfunction]
-#[pyo3(signature = (car, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral, drive_substeps, integrator, rtol, atol))]
+#[pyo3(signature = (car, parameters, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral, drive_substeps, integrator, rtol, atol))]
 #[allow(clippy::too_many_arguments)]
 fn car_simulate<'py>(
     py: Python<'py>,
     car: &str,
+    parameters: &Bound<'py, PyDict>,
     wheel_y: PyReadonlyArray1<'py, f64>,
     wheel_z: PyReadonlyArray1<'py, f64>,
     rail_y: PyReadonlyArray1<'py, f64>,
@@ -277,7 +330,7 @@ fn car_simulate<'py>(
     rtol: f64,
     atol: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let spec = car_spec(py, car)?;
+    let spec = car_spec(car, parameters)?;
     let integration = match integrator {
         "rk4" => Integration::Rk4 { drive_substeps },
         "dopri5" => Integration::Adaptive(AdaptiveOptions {
@@ -380,6 +433,7 @@ fn car_simulate<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(car_info, m)?)?;
+    m.add_function(wrap_pyfunction!(car_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(car_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(drivetrain_preset_crh380a, m)?)?;
     m.add_function(wrap_pyfunction!(drivetrain_simulate, m)?)?;

@@ -75,6 +75,9 @@ pub enum VehicleError {
         /// Steps attempted.
         steps: usize,
     },
+    /// A car parameter name that the presets do not have.
+    #[error("unknown car parameter `{0}` (the presets' parameters are listed in their table)")]
+    UnknownParameter(String),
     /// An error reported by a model's right-hand side.
     #[error("model error at t = {t}: {message}")]
     Model {
