@@ -48,6 +48,7 @@ def test_results_file_holds_the_cycle(uninterrupted):
     assert f["configuration"]["step_distance"] == SMALL.step_distance
     assert "railwear" in f["software"]
     assert np.isfinite(f["contact_energy"][0, 1:]).all()
+    assert f["car_parameters"]["unpowered"]["carbody_mass"] == 43_862.5
 
 
 def test_resume_after_an_interruption_equals_the_uninterrupted_run(uninterrupted, tmp_path):
@@ -198,3 +199,23 @@ def test_a_cycle_stops_with_a_report_when_the_flange_leaves_its_limits():
     assert r.stopped.startswith("unpowered car at ")
     assert "Sh" in r.stopped or "invalid" in r.stopped
     assert r.mileage["unpowered"][-1] < cfg.total_distance
+
+
+def test_an_unguarded_script_gets_a_clear_error(tmp_path):
+    # Spawned workers import the calling script again; without a main guard they fail
+    # before they start, and the run says why instead of a bare BrokenProcessPool.
+    script = tmp_path / "unguarded.py"
+    script.write_text(
+        "from railwear import cycle\n"
+        "from railwear.errors import WorkerError\n"
+        "cfg = cycle.CycleConfig(cars=('unpowered',), total_distance=1500e3,"
+        " case_length=200.0)\n"
+        "try:\n"
+        "    cycle.run_cycle(cfg, None, workers=1, progress=False)\n"
+        "except WorkerError as exc:\n"
+        "    print('WorkerError:', exc)\n"
+    )
+    out = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=300
+    ).stdout
+    assert "WorkerError:" in out and "__main__" in out

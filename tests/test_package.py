@@ -39,6 +39,7 @@ def test_typed_package():
 def test_exception_hierarchy():
     assert issubclass(errors.InvalidArgumentError, errors.RailwearError)
     assert issubclass(errors.InvalidArgumentError, ValueError)
+    assert issubclass(errors.WorkerError, errors.RailwearError)
 
 
 def test_demo_writes_plot(tmp_path, capsys):

@@ -28,7 +28,7 @@ import threading
 import time
 import zipfile
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import BrokenExecutor, Executor, ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -36,7 +36,7 @@ import numpy as np
 import numpy.typing as npt
 
 from railwear import profiles, track, vehicle, wear
-from railwear.errors import InvalidArgumentError, ProfileError, RailwearError
+from railwear.errors import InvalidArgumentError, ProfileError, RailwearError, WorkerError
 from railwear.profiles import Profile
 
 __all__ = [
@@ -504,7 +504,9 @@ def run_cycle(
         New wheel profile; S1002 by default.
     executor
         Where the (car, case) runs of a step go; a process pool of ``workers`` (default:
-        the number of cores) when None.
+        the number of cores) when None. Its workers are spawned, so a script that calls
+        this with the default pool must guard its entry point with
+        ``if __name__ == "__main__":``.
     workers
         Size of the default process pool.
     progress
@@ -522,6 +524,8 @@ def run_cycle(
         A bad configuration field, named.
     SimulationError
         A run failed (with the car, case and mileage added to the message).
+    WorkerError
+        A worker process died (an unguarded script, or out of memory).
 
     """
     cfg = CycleConfig.paper() if config is None else config
@@ -631,6 +635,15 @@ def _one_step(
             mileage = result.mileage[car][-1]
             raise type(exc)(
                 f"{car} car on {name} at {mileage / 1e3:.0f} km: {exc}", **_error_attrs(exc)
+            ) from exc
+        except BrokenExecutor as exc:
+            car, name = key
+            raise WorkerError(
+                f"a worker process died running the {car} car on {name} ({exc}). The pool "
+                "spawns its workers, which import the calling script again: a script that "
+                'calls run_cycle must do so under `if __name__ == "__main__":`; otherwise '
+                "check the memory (the kernel may have killed it). The checkpoint keeps the "
+                "finished steps."
             ) from exc
     for car in cfg.cars:
         start = result.mileage[car][-1]

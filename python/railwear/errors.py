@@ -7,7 +7,13 @@ the offending argument, batch index and value attached.
 
 from __future__ import annotations
 
-__all__ = ["RailwearError", "InvalidArgumentError", "ProfileError", "SimulationError"]
+__all__ = [
+    "RailwearError",
+    "InvalidArgumentError",
+    "ProfileError",
+    "SimulationError",
+    "WorkerError",
+]
 
 
 class RailwearError(Exception):
@@ -105,3 +111,10 @@ class SimulationError(RailwearError):
         super().__init__(message)
         self.time = time
         self.index = index
+
+
+class WorkerError(RailwearError):
+    """A worker process of a parallel run died before it returned its result.
+
+    The run's checkpoint keeps every finished step; the message says what to check.
+    """

@@ -19,6 +19,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.io import netcdf_file
 
+from railwear import vehicle
 from railwear._core import __version__
 
 if TYPE_CHECKING:
@@ -87,6 +88,10 @@ def write(result: CycleResult, path: str | Path) -> Path:
         f.cars = ",".join(cars)
         f.cases = ",".join(result.cases)
         f.configuration = json.dumps(asdict(cfg))
+        # Every number of each car's preset as run (defaults and the cycle's overrides).
+        f.car_parameters = json.dumps(
+            {c: vehicle.Car.preset(c, cfg.car_parameters.get(c)).parameters() for c in cars}
+        )
         f.stopped = result.stopped or "completed"
         f.createDimension("car", len(cars))
         f.createDimension("step", n_step)
@@ -132,12 +137,13 @@ def read(path: str | Path) -> dict[str, object]:
     """Read a results file into a dict of numpy arrays and its attributes."""
     with netcdf_file(path, "r", mmap=False) as f:
         out: dict[str, object] = {k: np.array(v[:]) for k, v in f.variables.items()}
-        for key in ("cars", "cases", "configuration", "software", "stopped"):
+        for key in ("cars", "cases", "configuration", "car_parameters", "software", "stopped"):
             raw = getattr(f, key)
             out[key] = raw.decode() if isinstance(raw, bytes) else raw
     out["cars"] = str(out["cars"]).split(",")
     out["cases"] = str(out["cases"]).split(",")
     out["configuration"] = json.loads(str(out["configuration"]))
+    out["car_parameters"] = json.loads(str(out["car_parameters"]))
     return out
 
 
@@ -150,7 +156,14 @@ def summary_markdown(result: CycleResult) -> str:
         f"Cars: {', '.join(cfg.cars)}; steps of {cfg.step_distance / 1e3:.0f} km up to "
         f"{cfg.total_distance / 1e3:.0f} km; {cfg.spectrum} irregularities x "
         f"{cfg.irregularity_scale:g} (seed {cfg.seed}); slip model {cfg.slip_model}; "
-        f"wear map: {cfg.wear_map}.",
+        f"wear map: {cfg.wear_map}."
+        + "".join(
+            f" {car} car parameters changed: "
+            + ", ".join(f"{k} = {v:g}" for k, v in sorted(ov.items()))
+            + "."
+            for car, ov in cfg.car_parameters.items()
+            if ov
+        ),
         "",
         f"Ended: {result.stopped or 'completed'}.",
         "",
