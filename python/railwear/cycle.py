@@ -548,12 +548,14 @@ def run_cycle(
     own = executor is None
     # Spawned, not forked: a forked child inherits the parent's rayon thread pool without
     # its threads, and the first parallel call in the child would wait for them forever.
+    cores = os.cpu_count() or 1
+    n_workers = workers or cores
     pool = (
         ProcessPoolExecutor(
-            max_workers=workers or os.cpu_count() or 1,
+            max_workers=n_workers,
             mp_context=multiprocessing.get_context("spawn"),
-            initializer=_exit_with_parent,
-            initargs=(os.getpid(),),
+            initializer=_worker_init,
+            initargs=(os.getpid(), max(1, cores // n_workers)),
         )
         if own
         else executor
@@ -589,12 +591,15 @@ def run_cycle(
     return result
 
 
-def _exit_with_parent(parent: int) -> None:
-    """Start a watchdog in a pool worker: exit when the run that started it is gone.
+def _worker_init(parent: int, threads: int) -> None:
+    """Prepare a pool worker: its share of the cores, and a watchdog on the parent.
 
-    A run killed (SIGKILL) leaves its idle workers blocked on their queue for ever; the
-    watchdog ends them within a second of the parent's death.
+    The workers' Rust batches (rayon) get ``threads`` threads each, so that the pool does
+    not oversubscribe the cores (unless ``RAYON_NUM_THREADS`` is set already). A run killed
+    (SIGKILL) leaves its idle workers blocked on their queue for ever; the watchdog ends
+    them within a second of the parent's death.
     """
+    os.environ.setdefault("RAYON_NUM_THREADS", str(threads))
 
     def watch() -> None:
         while os.getppid() == parent:
