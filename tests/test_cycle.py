@@ -219,3 +219,18 @@ def test_an_unguarded_script_gets_a_clear_error(tmp_path):
         [sys.executable, str(script)], capture_output=True, text=True, timeout=300
     ).stdout
     assert "WorkerError:" in out and "__main__" in out
+
+
+def test_runs_with_the_bound_coefficients_bracket_the_median(uninterrupted, tmp_path):
+    r, _ = uninterrupted
+    with ThreadPoolExecutor(2) as pool:
+        runs = cycle.run_bounds(SMALL, tmp_path, executor=pool, progress=False)
+    lo, hi = (float(runs[n].total_depth("unpowered")[-1].max()) for n in ("lower", "upper"))
+    assert lo < float(r.total_depth("unpowered")[-1].max()) < hi
+    # The first step is the single run's band: the same profile, the same contacts.
+    np.testing.assert_allclose(
+        runs["upper"].total_depth("unpowered")[0], r.total_band("unpowered")[0, 1], rtol=1e-9
+    )
+    assert (tmp_path / "lower" / "cycle.nc").exists() and (tmp_path / "upper" / "cycle.nc").exists()
+    text = results.summary_markdown(r, runs)
+    assert "runs " in text

@@ -43,6 +43,11 @@ def main(argv: list[str] | None = None) -> int:
     cyc.add_argument("--preset", choices=["paper"], default="paper", help="cycle preset")
     cyc.add_argument("--quick", action="store_true", help="three short steps (smoke test)")
     cyc.add_argument("--workers", type=int, default=None, help="processes (default: cores)")
+    cyc.add_argument(
+        "--band",
+        action="store_true",
+        help="also run the cycle with the wear map's lower and upper coefficients (3x time)",
+    )
     demo = sub.add_parser("demo", help="the demos of the pipeline's stages")
     for p in (cyc, demo):
         p.add_argument("--out", type=Path, default=Path("railwear-out"), help="output folder")
@@ -193,15 +198,16 @@ def _cycle(args: argparse.Namespace) -> int:
     out = args.out
     try:
         r = cycle.run_cycle(config, out, workers=args.workers)
+        bounds = cycle.run_bounds(config, out, workers=args.workers) if args.band else {}
     except RailwearError as exc:
         print(f"railwear: error: {exc}")
         return 2
     except KeyboardInterrupt:
         print(f"\nrailwear: interrupted; the same command resumes from {out / 'checkpoint.npz'}")
         return 130
-    for png in plots.cycle_figures(r, out):
+    for png in plots.cycle_figures(r, out, bounds):
         print(f"wrote {png}")
-    summary = results.summary_markdown(r)
+    summary = results.summary_markdown(r, bounds)
     (out / "summary.md").write_text(summary)
     print(summary)
     print(f"wrote {out / 'cycle.nc'} and {out / 'summary.md'}")

@@ -43,6 +43,7 @@ __all__ = [
     "CycleConfig",
     "CycleResult",
     "StepResult",
+    "run_bounds",
     "run_cycle",
 ]
 
@@ -589,6 +590,44 @@ def run_cycle(
 
         results.write(result, folder / "cycle.nc")
     return result
+
+
+def run_bounds(
+    config: CycleConfig | None = None,
+    out: str | os.PathLike[str] | None = None,
+    **kwargs: object,
+) -> dict[str, CycleResult]:
+    """Run the cycle again with every region of the map at its lower and its upper K.
+
+    The band of a single run (:meth:`CycleResult.total_band`) wears the median run's
+    contacts with the bound coefficients; these runs let the profile evolve with them,
+    which matters where less wear keeps the contact where it was (measured on the
+    default cycle: the motor car's lower edge is 0.22 mm, against 0.43 mm first-order).
+
+    Parameters
+    ----------
+    config
+        The cycle (its ``wear_map`` is replaced); :meth:`CycleConfig.paper` by default.
+    out
+        Folder; the runs checkpoint and write their results into ``out/lower`` and
+        ``out/upper``.
+    **kwargs
+        As for :func:`run_cycle`.
+
+    Returns
+    -------
+    dict
+        ``{"lower": CycleResult, "upper": CycleResult}``.
+
+    """
+    from dataclasses import replace
+
+    base = CycleConfig.paper() if config is None else config
+    runs = {}
+    for name in ("lower", "upper"):
+        folder = None if out is None else Path(out) / name
+        runs[name] = run_cycle(replace(base, wear_map=name), folder, **kwargs)  # type: ignore[arg-type]
+    return runs
 
 
 def _worker_init(parent: int, threads: int) -> None:

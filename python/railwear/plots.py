@@ -15,6 +15,8 @@ import numpy.typing as npt  # noqa: E402
 from railwear.results import PAPER  # noqa: E402
 
 if TYPE_CHECKING:
+    from collections.abc import Mapping
+
     from railwear.cycle import CycleResult
 
 __all__ = [
@@ -225,7 +227,9 @@ def vehicle_runs(
     return _save(fig, path)
 
 
-def cycle_figures(result: CycleResult, out: Path) -> list[Path]:
+def cycle_figures(
+    result: CycleResult, out: Path, bounds: Mapping[str, CycleResult] | None = None
+) -> list[Path]:
     """Write the figures of a cycle in the manner of the paper's Figs. 5, 7, 8, 9 and 12.
 
     Parameters
@@ -234,6 +238,9 @@ def cycle_figures(result: CycleResult, out: Path) -> list[Path]:
         The cycle (:func:`railwear.cycle.run_cycle`).
     out
         Folder for the PNG files.
+    bounds
+        Runs with the map's lower and upper coefficients (:func:`railwear.cycle.run_bounds`),
+        drawn as dashed lines on the maximum depth.
 
     Returns
     -------
@@ -291,6 +298,11 @@ def cycle_figures(result: CycleResult, out: Path) -> list[Path]:
         if band.size:
             lo, hi = (np.concatenate([[0.0], band[:, i].max(axis=1)]) * 1e3 for i in (0, 1))
             ax.fill_between(miles, lo, hi, color=line.get_color(), alpha=0.2, lw=0)
+        for name, run in (bounds or {}).items():
+            if car in run.steps and run.steps[car]:
+                depth = np.concatenate([[0.0], run.total_depth(car).max(axis=1)])
+                ax.plot(np.array(run.mileage[car]) / 1e6, depth * 1e3, "--", lw=1,
+                        color=line.get_color(), label=f"{car}, {name} K (run)")  # fmt: skip
         paper = PAPER.get(f"max_depth_210k_{car}")
         # The paper's end points, where the run comes near them (not on quick runs).
         if isinstance(paper, float) and miles[-1] > 100.0:

@@ -23,6 +23,8 @@ from railwear import vehicle
 from railwear._core import __version__
 
 if TYPE_CHECKING:
+    from collections.abc import Mapping
+
     from railwear.cycle import CycleResult
 
 __all__ = ["GEAR_INDICES", "PAPER", "PROFILE_Y", "read", "summary_markdown", "write"]
@@ -147,8 +149,12 @@ def read(path: str | Path) -> dict[str, object]:
     return out
 
 
-def summary_markdown(result: CycleResult) -> str:
-    """Return a Markdown summary of a cycle beside the paper's numbers."""
+def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | None = None) -> str:
+    """Return a Markdown summary of a cycle beside the paper's numbers.
+
+    ``bounds``, the runs with the map's lower and upper coefficients
+    (:func:`railwear.cycle.run_bounds`), add their depths.
+    """
     cfg = result.config
     lines = [
         "# railwear cycle summary",
@@ -180,9 +186,15 @@ def summary_markdown(result: CycleResult) -> str:
         lo, hi = (float(band[-1, i].max()) * 1e3 for i in (0, 1)) if band.size else (d, d)
         paper = PAPER.get(f"max_depth_210k_{car}")
         ref = f"{paper * 1e3:.2f}" if paper else "-"
+        runs = [
+            float(bounds[n].total_depth(car)[-1].max()) * 1e3
+            for n in ("lower", "upper")
+            if bounds and n in bounds and bounds[n].steps.get(car)
+        ]
+        full = f"; runs {runs[0]:.3f} to {runs[1]:.3f}" if len(runs) == 2 else ""
         lines.append(
             f"| {car} | {result.mileage[car][-1] / 1e3:.0f} | {d * 1e3:.3f} "
-            f"| {lo:.3f} to {hi:.3f} | {ref} |"
+            f"| {lo:.3f} to {hi:.3f}{full} | {ref} |"
         )
     if "motor" in depth and "unpowered" in depth and depth["unpowered"] > 0:
         ratio = 100 * (depth["motor"] / depth["unpowered"] - 1)
