@@ -27,6 +27,7 @@ from scipy.interpolate import CubicSpline
 from railwear import _core, geometry, profiles
 from railwear._args import scalar
 from railwear.errors import InvalidArgumentError
+from railwear.materials import DRY_FRICTION
 from railwear.profiles import Profile
 from railwear.track import Irregularities, TrackCase
 
@@ -56,8 +57,9 @@ DRIVE_STEP = 2e-5
 #: Output sampling rate of the contact histories, Hz (one sample per 0.17 m at 300 km/h:
 #: the wear model resolves the 1 m shortest irregularity wavelength).
 DEFAULT_OUTPUT_RATE = 500.0
-#: Wheel-rail friction coefficient. Assumption: 0.3, dry rail (no value in the paper).
-FRICTION = 0.3
+#: Wheel-rail friction coefficient of the runs: the dry value of
+#: :data:`railwear.materials.DRY_FRICTION` (the paper gives none).
+FRICTION = DRY_FRICTION
 #: Lateral range of the contact table, m, and its step (the flange of S1002 on 60E1 is
 #: reached near 10 mm; beyond 14 mm the wheelset counts as derailed).
 TABLE_Y_MAX = 0.014
