@@ -51,17 +51,11 @@ macro_rules! car_parameters {
                 else {
                     return Err(VehicleError::UnknownParameter(name.to_string()));
                 };
-                if !value.is_finite() || value < 0.0 || (positive && value == 0.0) {
-                    return Err(VehicleError::InvalidArgument {
-                        name: key,
-                        value,
-                        reason: if positive {
-                            "must be finite and > 0"
-                        } else {
-                            "must be finite and >= 0"
-                        },
-                    });
-                }
+                let value = if positive {
+                    crate::positive(key, value)?
+                } else {
+                    crate::non_negative(key, value)?
+                };
                 match name {
                     $( stringify!($field) => self.$field = value, )*
                     _ => unreachable!("the name is in the table"),
