@@ -82,6 +82,23 @@ def test_resume_after_a_kill(uninterrupted, tmp_path):
     np.testing.assert_array_equal(resumed.total_depth("unpowered"), full.total_depth("unpowered"))
 
 
+def test_a_depth_limited_step_keeps_both_cars_at_one_mileage():
+    # Steps of at most 6000 km, cut so that the faster-wearing car's deepest point wears
+    # 10 um a step: both cars take the same, shorter steps.
+    cfg = cycle.CycleConfig(
+        total_distance=6000e3, step_distance=6000e3, max_step_depth=10e-6, case_length=200.0
+    )
+    r = cycle.run_cycle(cfg, progress=False, max_new_steps=2)
+    assert r.mileage["motor"] == r.mileage["unpowered"]
+    steps = np.diff(r.mileage["motor"])
+    assert len(steps) == 2 and (steps < 6000e3).all() and (steps > cycle.MIN_STEP).all()
+    for k in range(2):
+        deepest = max(float(r.steps[car][k].depth.max()) for car in cfg.cars)
+        assert deepest == pytest.approx(10e-6, rel=1e-9)
+    # The motor car wears faster: its depth sets the step, the unpowered car's is smaller.
+    assert r.steps["unpowered"][0].depth.max() < r.steps["motor"][0].depth.max()
+
+
 def test_the_checkpoint_appends_each_step_and_never_rewrites_one(tmp_path):
     with ThreadPoolExecutor(2) as pool:
         cycle.run_cycle(SMALL, tmp_path, executor=pool, progress=False, max_new_steps=1)
@@ -141,6 +158,8 @@ def test_a_checkpoint_of_another_configuration_is_refused(uninterrupted):
 def test_bad_configuration_names_the_field():
     for bad, name in [
         (cycle.CycleConfig(step_distance=-1.0), "step_distance"),
+        (cycle.CycleConfig(max_step_depth=0.04), "max_step_depth"),
+        (cycle.CycleConfig(max_step_depth=-1e-6), "max_step_depth"),
         (cycle.CycleConfig(cars=("tram",)), "cars"),
         (cycle.CycleConfig(spectrum="moon"), "spectrum"),
         (cycle.CycleConfig(wear_map="guess"), "wear_map"),

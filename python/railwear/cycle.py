@@ -54,6 +54,8 @@ FloatArray = npt.NDArray[np.float64]
 FLANGE_LIMITS = {"sd_min": 0.022, "sh_max": 0.036, "qr_min": 0.0065}
 #: Most profile updates a cycle takes (a guard when ``max_step_depth`` shortens steps).
 MAX_STEPS = 10_000
+#: Shortest step ``max_step_depth`` may take, m (a guard against a pathological rate).
+MIN_STEP = 10e3
 #: The checkpoint's folder inside the output folder: the configuration, then one file per
 #: mileage step, each written once (a step is appended, the history never rewritten).
 CHECKPOINT = "checkpoint"
@@ -193,6 +195,16 @@ class CycleConfig:
         """Return a smoke test: three steps of 1500 km on cases shortened to 400 m."""
         return cls(total_distance=3 * 1500e3, case_length=400.0)
 
+    def step_rule(self) -> str:
+        """Say in words how the mileage steps are chosen (for summaries)."""
+        km = f"{self.step_distance / 1e3:.0f} km"
+        if self.max_step_depth is None:
+            return f"steps of {km}"
+        return (
+            f"steps of up to {km}, each cut so that the faster-wearing car's deepest point "
+            f"wears {self.max_step_depth * 1e6:g} um"
+        )
+
     def validate(self) -> None:
         """Raise :class:`InvalidArgumentError` naming the first bad field."""
         for name in (
@@ -286,6 +298,15 @@ class CycleConfig:
         if self.wear_map not in ("paper", "lower", "upper"):
             raise InvalidArgumentError(
                 "`wear_map` must be paper, lower or upper", argument="wear_map"
+            )
+        msd = self.max_step_depth
+        if msd is not None and not (
+            isinstance(msd, int | float) and math.isfinite(msd) and 0 < msd < 1e-3
+        ):
+            raise InvalidArgumentError(
+                f"`max_step_depth` must be a depth in metres above 0 and below 1 mm, or None, "
+                f"got {msd!r}",
+                argument="max_step_depth",
             )
         if self.case_length is not None and not self.case_length > 100.0:
             raise InvalidArgumentError("`case_length` must be > 100 m", argument="case_length")
@@ -813,14 +834,19 @@ def _one_step(
                 "otherwise check the memory (the kernel may have killed it). The "
                 "checkpoint keeps the finished steps."
             ) from exc
+    ds = float(grid[1] - grid[0])
+    rates = {car: _line_rate(cases, [outputs[(car, c.name)] for c in cases]) for car in cfg.cars}
+    # One distance for both cars, so that their steps stay at the same mileages: the
+    # longest step, cut to the end of the cycle and, with `max_step_depth`, to where the
+    # faster-wearing car's deepest point (of the smoothed depth, as applied) reaches it.
+    start = result.mileage[cfg.cars[0]][-1]
+    distance = min(cfg.step_distance, cfg.total_distance - start)
+    if cfg.max_step_depth is not None:
+        deepest = max(float(_smoothed(rates[car], ds, cfg.smoothing).max()) for car in cfg.cars)
+        if deepest > 0:
+            distance = min(distance, max(cfg.max_step_depth / deepest, MIN_STEP))
     for car in cfg.cars:
-        start = result.mileage[car][-1]
-        distance = min(cfg.step_distance, cfg.total_distance - start)
-        per_m = _line_rate(cases, [outputs[(car, c.name)] for c in cases])
-        if cfg.max_step_depth is not None and per_m.max() > 0:
-            distance = min(distance, cfg.max_step_depth / float(per_m.max()))
-        ds = float(grid[1] - grid[0])
-        depth = _smoothed(per_m * distance, ds, cfg.smoothing)
+        depth = _smoothed(rates[car] * distance, ds, cfg.smoothing)
         regions_per_m = _line_rate(cases, [outputs[(car, c.name)] for c in cases], regions=True)
         regions = np.array([_smoothed(d * distance, ds, cfg.smoothing) for d in regions_per_m])
         regions = regions if regions.size else None

@@ -262,7 +262,7 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
     lines = [
         "# railwear cycle summary",
         "",
-        f"Cars: {', '.join(cfg.cars)}; steps of {cfg.step_distance / 1e3:.0f} km up to "
+        f"Cars: {', '.join(cfg.cars)}; {cfg.step_rule()} up to "
         f"{cfg.total_distance / 1e3:.0f} km; {cfg.spectrum} irregularities x "
         f"{cfg.irregularity_scale:g} (seed {cfg.seed}); {cfg.wheel_profile} wheels on "
         f"{cfg.rail_profile} rails "

@@ -1044,7 +1044,7 @@ def summary_markdown(result: SweepResult, figures: Sequence[Path] = ()) -> str:
     lines += [
         f"{n} runs ({counts}); this call ran {result.executed} and kept {result.skipped} "
         f"finished before. Base: cars {', '.join(base.cars)}, "
-        f"{base.total_distance / 1e3:.0f} km in steps of {base.step_distance / 1e3:.0f} km at "
+        f"{base.total_distance / 1e3:.0f} km in {base.step_rule()}, at "
         f"{base.speed * 3.6:.0f} km/h, {base.spectrum} irregularities x "
         f"{base.irregularity_scale:g}, wear map {base.wear_map}"
         + "".join(

@@ -473,6 +473,9 @@ struct Quadrature {
     v: Vec<f64>,
     /// `sqrt(1 - v_j²)` per strip (a_j / a).
     sqrt_qy: Vec<f64>,
+    /// The Carter strips' slip factor `(a_j / a)^CARTER_LATERAL_EXPONENT` per strip (a
+    /// power per strip and patch otherwise).
+    lateral_scale: Vec<f64>,
     /// Shape of FASTSIM's bound across the strips: `1 - v²` or `sqrt(1 - v²)`.
     bound_strip: Vec<f64>,
     /// `Σ_j (1 - v_j²)`.
@@ -527,6 +530,10 @@ impl Quadrature {
         let qy: Vec<f64> = v.iter().map(|v| 1.0 - v * v).collect();
         let qy_sum = qy.iter().sum();
         let sqrt_qy: Vec<f64> = qy.iter().map(|q| q.sqrt()).collect();
+        let lateral_scale = sqrt_qy
+            .iter()
+            .map(|q| q.powf(CARTER_LATERAL_EXPONENT))
+            .collect();
         let bound_node: Vec<f64> = u.iter().map(|&u| bound_shape(bound, u)).collect();
         let bound_strip = match bound {
             TractionBound::Parabolic => qy.clone(),
@@ -550,6 +557,7 @@ impl Quadrature {
             tail_bound,
             v,
             sqrt_qy,
+            lateral_scale,
             bound_strip,
             qy_sum,
             bound_x,
@@ -970,7 +978,7 @@ fn carter_into(
             pressure: p0 * sq,
             creepage: (p.xi - p.phi * p.b * quad.v[j], p.eta),
             slope: (0.0, p.phi),
-            lateral_scale: sq.powf(CARTER_LATERAL_EXPONENT),
+            lateral_scale: quad.lateral_scale[j],
         };
         // Archard's depth with K = 1 per region: the frictional work e over μ H, shared out
         // as the strip's 2-D solution does its work.
@@ -1131,6 +1139,10 @@ pub fn carter_strip(
     }
     let cuts = &mut cuts[..n];
     cuts.sort_unstable_by(f64::total_cmp);
+    // p |s| at a node with one square root: the pressure's and the slip's radicands
+    // multiplied (both are clamped at 0 first, as `pressure` and `slip` do).
+    let (s0, s1) = (w - xsat + f * xsat, f * xsat / aj);
+    let inv_aj = 1.0 / aj;
     let mut total = 0.0;
     for k in 0..n - 1 {
         let (c0, c1) = (cuts[k], cuts[k + 1]);
@@ -1139,9 +1151,21 @@ pub fn carter_strip(
             continue;
         }
         let mut sum = 0.0;
-        for &(t, wt) in &PIECE_NODES {
-            let x = c0 + len * t;
-            sum += wt * pressure(x) * slip(x);
+        if partial {
+            for &(t, wt) in &PIECE_NODES {
+                let x = c0 + len * t;
+                let r = (1.0 - (x * inv_aj) * (x * inv_aj)).max(0.0);
+                let q = ((x - d) * (x - d) - ap * ap).max(0.0);
+                sum += wt * (r * q).sqrt();
+            }
+            sum *= pj * amp;
+        } else {
+            for &(t, wt) in &PIECE_NODES {
+                let x = c0 + len * t;
+                let r = (1.0 - (x * inv_aj) * (x * inv_aj)).max(0.0);
+                sum += wt * r.sqrt() * (s0 - s1 * x);
+            }
+            sum *= pj;
         }
         let mid = 0.5 * (c0 + c1);
         let r = map.region(pressure(mid), speed * slip(mid), hardness);

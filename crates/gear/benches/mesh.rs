@@ -29,6 +29,13 @@ fn bench_mesh(c: &mut Criterion) {
         })
     });
     let mut phase = 0.0;
+    c.bench_function("mesh_pattern_table", |b| {
+        b.iter(|| {
+            phase += 0.0137;
+            params.pattern(black_box(phase))
+        })
+    });
+    let mut phase = 0.0;
     c.bench_function("mesh_params_stiffness", |b| {
         b.iter(|| {
             phase += 0.0137;

@@ -19,7 +19,7 @@
 //! contact and ignores the change of mu with sliding speed and lubrication.
 
 use crate::geometry::GearPair;
-use crate::stiffness::{MeshCycle, Pattern, SPUR_EPS_BETA};
+use crate::stiffness::{MeshCycle, Pattern, PatternTable, SPUR_EPS_BETA};
 use crate::{non_negative, positive, GearError, HelixFactorEdition};
 
 /// Which flank pair is in contact.
@@ -87,6 +87,8 @@ pub struct MeshForce {
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshParams {
     cycle: MeshCycle,
+    /// The cycle's pattern as an exact piecewise polynomial (the time loop's form).
+    table: PatternTable,
     k_mean: f64,
     line_length: f64,
     rb1: f64,
@@ -139,6 +141,7 @@ impl MeshParams {
         let rho_red_n = rho1 * rho2 / (rho1 + rho2) / cbb;
         let ze = gear.elasticity_factor();
         Ok(Self {
+            table: PatternTable::new(&cycle),
             cycle,
             k_mean,
             line_length: gear.line_of_action_length(),
@@ -328,7 +331,7 @@ pub struct MeshPattern(Pattern);
 impl MeshParams {
     /// The contact pattern at `phase` (mesh periods), for [`mesh_force_with`].
     pub fn pattern(&self, phase: f64) -> MeshPattern {
-        MeshPattern(self.cycle.pattern(phase))
+        MeshPattern(self.table.at(phase))
     }
 }
 

@@ -260,6 +260,131 @@ impl MeshCycle {
     }
 }
 
+/// Degree + 1 of the pattern's polynomials between its breakpoints: `w` is quadratic in
+/// `u`, so its integrals over the lines are cubic in the phase and the `rho`-weighted ones
+/// quartic.
+const PATTERN_COEFFS: usize = 5;
+
+/// [`MeshCycle::pattern`] as an exact piecewise polynomial in the phase, for the time loop.
+///
+/// Within one mesh period the pattern is a polynomial of degree 4 or less between the
+/// phases where a contact line's end crosses the start or end of the field of action or
+/// the pitch point (a line's parameter `s0` at `-eps_beta`, 0, `eps_alpha - eps_beta`,
+/// `eps_alpha`, `u_C - eps_beta` and `u_C`; for spur gears 0, `eps_alpha` and `u_C`). Each
+/// piece is interpolated at five Chebyshev points, which reproduces it to rounding; an
+/// evaluation is a search among at most seven breakpoints and six Horner sums instead of
+/// the sums over the contact lines. At a breakpoint itself the table gives the value just
+/// after it.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PatternTable {
+    /// Start phase of each piece (the first 0); the last piece ends at 1.
+    starts: Vec<f64>,
+    /// Per piece, 1 / its length (the local variable is `(p - start) / length`).
+    inv_len: Vec<f64>,
+    /// Per piece, the monomial coefficients of the six fields (length, stiffness, slope,
+    /// load, signed, signed_rho) in the local variable.
+    coef: Vec<[[f64; PATTERN_COEFFS]; 6]>,
+}
+
+impl PatternTable {
+    pub(crate) fn new(cycle: &MeshCycle) -> Self {
+        let (ea, eb, uc) = (cycle.eps_alpha, cycle.eps_beta, cycle.pitch_point);
+        let ends: &[f64] = if eb < SPUR_EPS_BETA {
+            &[0.0, ea, uc]
+        } else {
+            &[-eb, 0.0, ea - eb, ea, uc - eb, uc]
+        };
+        let mut starts: Vec<f64> = ends.iter().map(|&e| wrap_phase(e)).collect();
+        starts.push(0.0);
+        starts.sort_by(f64::total_cmp);
+        // Pieces shorter than this are merged into their neighbour (coincident ends).
+        starts.dedup_by(|b, a| (*b - *a).abs() < 1e-12);
+        let mut inv_len = Vec::with_capacity(starts.len());
+        let mut coef = Vec::with_capacity(starts.len());
+        for (k, &lo) in starts.iter().enumerate() {
+            let hi = starts.get(k + 1).copied().unwrap_or(1.0);
+            let len = hi - lo;
+            inv_len.push(1.0 / len);
+            // Chebyshev points of the first kind on (0, 1): all inside the piece.
+            let t: [f64; PATTERN_COEFFS] = std::array::from_fn(|i| {
+                let th = std::f64::consts::PI * (2 * i + 1) as f64 / (2 * PATTERN_COEFFS) as f64;
+                0.5 - 0.5 * th.cos()
+            });
+            let values: [[f64; PATTERN_COEFFS]; 6] = {
+                let pats: [Pattern; PATTERN_COEFFS] =
+                    std::array::from_fn(|i| cycle.pattern(lo + len * t[i]));
+                std::array::from_fn(|f| std::array::from_fn(|i| pats[i].field(f)))
+            };
+            coef.push(std::array::from_fn(|f| monomial_fit(&t, &values[f])));
+        }
+        Self {
+            starts,
+            inv_len,
+            coef,
+        }
+    }
+
+    /// The pattern at `phase` (mesh periods, any real value).
+    #[inline]
+    pub(crate) fn at(&self, phase: f64) -> Pattern {
+        let p = wrap_phase(phase);
+        let mut k = 0;
+        while k + 1 < self.starts.len() && p >= self.starts[k + 1] {
+            k += 1;
+        }
+        let t = (p - self.starts[k]) * self.inv_len[k];
+        let c = &self.coef[k];
+        let h = |f: usize| {
+            let c = &c[f];
+            c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * c[4])))
+        };
+        Pattern {
+            length: h(0),
+            stiffness: h(1),
+            slope: h(2),
+            load: h(3),
+            signed: h(4),
+            signed_rho: h(5),
+        }
+    }
+}
+
+impl Pattern {
+    fn field(&self, f: usize) -> f64 {
+        [
+            self.length,
+            self.stiffness,
+            self.slope,
+            self.load,
+            self.signed,
+            self.signed_rho,
+        ][f]
+    }
+}
+
+/// Monomial coefficients of the polynomial through `(t_i, v_i)`: Newton's divided
+/// differences, then expanded (well conditioned for five points on [0, 1]).
+fn monomial_fit(t: &[f64; PATTERN_COEFFS], v: &[f64; PATTERN_COEFFS]) -> [f64; PATTERN_COEFFS] {
+    let n = PATTERN_COEFFS;
+    let mut d = *v;
+    for j in 1..n {
+        for i in (j..n).rev() {
+            d[i] = (d[i] - d[i - 1]) / (t[i] - t[i - j]);
+        }
+    }
+    // Horner on the Newton form: p = d0 + (x - t0)(d1 + (x - t1)(d2 + ...)).
+    let mut c = [0.0; PATTERN_COEFFS];
+    c[0] = d[n - 1];
+    for i in (0..n - 1).rev() {
+        // c <- c (x - t_i) + d_i
+        for k in (1..n).rev() {
+            c[k] = c[k - 1] - t[i] * c[k];
+        }
+        c[0] = d[i] - t[i] * c[0];
+    }
+    c
+}
+
 /// Sign with sign(0) = 0, so a line exactly at the pitch point carries no friction.
 fn sign(v: f64) -> f64 {
     if v > 0.0 {
@@ -485,6 +610,36 @@ mod tests {
                 }
             }
             assert!(k > 0.0);
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn the_pattern_table_reproduces_the_line_sums() -> Result<(), GearError> {
+        for g in [
+            GearPair::traction_300kmh()?,
+            GearPair::new(spur(23, 61))?,
+            GearPair::new(helical(27.0, 14e-3))?,
+            GearPair::new(helical(12.0, 60e-3))?,
+        ] {
+            let cycle = MeshCycle::new(&g);
+            let table = PatternTable::new(&cycle);
+            let mut worst = 0.0_f64;
+            for i in 0..20_011 {
+                // Phases over several periods and both signs, none on a breakpoint.
+                let p = -2.0 + 5.0 * (i as f64 + 0.377) / 20_011.0;
+                let (a, b) = (cycle.pattern(p), table.at(p));
+                for f in 0..6 {
+                    // Fields are O(1) (stiffness, load) or O(rho_a) (signed_rho, m).
+                    let scale = if f == 5 {
+                        cycle.rho_a + cycle.p_bt
+                    } else {
+                        1.0
+                    };
+                    worst = worst.max((a.field(f) - b.field(f)).abs() / scale);
+                }
+            }
+            assert!(worst < 1e-12, "largest difference {worst:e}");
         }
         Ok(())
     }

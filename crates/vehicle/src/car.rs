@@ -27,7 +27,7 @@
 
 use crate::track::{Track, TrackPoint};
 use crate::wheelrail::{
-    wheel_contacts, ContactLaw, ContactState, ContactTable, WheelsetKinematics,
+    wheel_contacts, ContactLaw, ContactState, ContactTable, RailOffsets, WheelsetKinematics,
 };
 use crate::VehicleError;
 use railwear_contact::CreepTable;
@@ -366,8 +366,14 @@ pub struct CarModel {
     q_force: Vec<f64>,
     /// Track point at each body.
     body_track: Vec<TrackPoint>,
-    /// Time of `body_track` and `frame_cache` (NaN before the first evaluation): they
-    /// depend on time only, and RK4's two middle stages share one.
+    /// Gravity and the running frame's inertial loads on each body (lateral, vertical
+    /// force, yaw moment; zero for boxes and rotors).
+    body_loads: Vec<[f64; 3]>,
+    /// Rail positions (irregularities) under each wheelset.
+    wheel_rails: Vec<RailOffsets>,
+    /// Time of `body_track`, `frame_cache`, `body_loads` and `wheel_rails` (NaN before
+    /// the first evaluation): they depend on time only, RK4's two middle stages share
+    /// one and a step's last stage is the next step's first.
     frames_at: f64,
     /// Last evaluated contacts (filled on every RHS).
     contacts: Vec<[ContactState; 2]>,
@@ -527,6 +533,8 @@ impl CarModel {
             s_start,
             q_force: vec![0.0; n_dof],
             body_track: Vec::new(),
+            body_loads: Vec::new(),
+            wheel_rails: Vec::new(),
             frames_at: f64::NAN,
             contacts: Vec::new(),
             controller_state: None,
@@ -640,6 +648,8 @@ impl CarModel {
         }
         model.frame_cache = vec![FrameOffset::default(); model.frame_pairs.len()];
         model.body_track = vec![TrackPoint::default(); model.spec.bodies.len()];
+        model.body_loads = vec![[0.0; 3]; model.spec.bodies.len()];
+        model.wheel_rails = vec![RailOffsets::default(); model.wheelsets.len()];
         model.contacts = vec![[ContactState::default(); 2]; 2 * model.wheelsets.len()];
         Ok(model)
     }
@@ -886,6 +896,24 @@ impl CarModel {
             self.body_track[i] = self.track.point(s_car + l);
         }
         let v = self.speed;
+        for (i, b) in self.spec.bodies.iter().enumerate() {
+            if matches!(b.kind, BodyKind::AxleBox { .. } | BodyKind::Spin { .. }) {
+                continue;
+            }
+            let tp = self.body_track[i];
+            let (sc, cc) = tp.cant.sin_cos();
+            let ac = v * v * tp.curvature;
+            self.body_loads[i] = [
+                b.mass * (-GRAVITY * sc - ac * cc),
+                b.mass * (-GRAVITY * cc + ac * sc),
+                -b.inertia[2] * v * v * tp.curvature_slope,
+            ];
+        }
+        for (w, &body) in self.wheelsets.iter().enumerate() {
+            self.wheel_rails[w] = self
+                .track
+                .rails(s_car + self.spec.bodies[body].longitudinal);
+        }
         for (k, &(body, delta)) in self.frame_pairs.iter().enumerate() {
             let s_b = s_car + self.spec.bodies[body].longitudinal;
             let p3 = self.track.point(s_b + delta / 3.0);
@@ -969,13 +997,12 @@ impl CarModel {
                 continue;
             }
             let tp = self.body_track[i];
-            let (sc, cc) = tp.cant.sin_cos();
-            let ac = v * v * tp.curvature;
-            let (m, inertia) = (b.mass, b.inertia);
+            let inertia = b.inertia;
             let i0 = self.dof_start[i];
-            self.q_force[i0 + 1] += m * (-GRAVITY * sc - ac * cc);
-            self.q_force[i0 + 2] += m * (-GRAVITY * cc + ac * sc);
-            self.q_force[i0 + 5] -= inertia[2] * v * v * tp.curvature_slope;
+            let [fy, fz, mz] = self.body_loads[i];
+            self.q_force[i0 + 1] += fy;
+            self.q_force[i0 + 2] += fz;
+            self.q_force[i0 + 5] += mz;
             if b.kind == BodyKind::Wheelset {
                 // Gyroscopic moments of the spin with the absolute yaw and roll rates.
                 let spin = v / self.spec.wheel_radius + x[n + i0 + 4];
@@ -1069,7 +1096,7 @@ impl CarModel {
                 // A diverging stage, not a derailment.
                 return Err(VehicleError::Unstable { t, index: i0 + 1 });
             }
-            let mut rails = self.track.rails(s_w);
+            let mut rails = self.wheel_rails[w];
             let r0 = self.rail_start();
             let nw = 2 * self.wheelsets.len();
             rails.vertical[0] += x[r0 + 2 * w];
