@@ -35,7 +35,7 @@ WHEEL_LOAD = 14e3 * 9.81 / 2.0
 
 
 #: Wall time of the default cycle on 2 cores, minutes (measured: BENCHMARKS.md).
-CYCLE_MINUTES = 15
+CYCLE_MINUTES = 13
 #: The cycle's options by the API field each sets (to name the option in an error).
 CYCLE_OPTIONS = {
     "wheel_profile": "--wheel",
