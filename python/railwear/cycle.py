@@ -72,9 +72,13 @@ class CycleConfig:
     total_distance
         Re-profiling mileage, m (paper: about 210,000 km).
     step_distance
-        Mileage between profile updates, m (paper: 1500 km).
+        Mileage between profile updates, m (paper: 1500 km; the update is first order in
+        it: 750 km deepens the default cycle's final depths by 1 to 2 %, VALIDATION.md).
     max_step_depth
-        If set, a step is shortened so that no point wears deeper than this, m.
+        If set, a step is shortened so that no point of either car's profile wears deeper
+        than this, m (both cars take the same, the faster-wearing car's, distance). Not
+        the default: at 40 um (half the steps) the final depths are 4 to 8 % off the
+        1500-km steps' (VALIDATION.md, "Mileage step and sampling rate").
     speed
         Running speed, m/s (paper: 300 km/h).
     spectrum
