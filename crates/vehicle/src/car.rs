@@ -27,7 +27,8 @@
 
 use crate::track::{Track, TrackPoint};
 use crate::wheelrail::{
-    wheel_contacts, ContactLaw, ContactState, ContactTable, RailOffsets, WheelsetKinematics,
+    rail_tilt, wheel_contacts, ContactLaw, ContactState, ContactTable, RailOffsets,
+    WheelsetKinematics,
 };
 use crate::VehicleError;
 use railwear_contact::CreepTable;
@@ -1101,6 +1102,7 @@ impl CarModel {
             let nw = 2 * self.wheelsets.len();
             rails.vertical[0] += x[r0 + 2 * w];
             rails.vertical[1] += x[r0 + 2 * w + 1];
+            let tilt = rail_tilt(&rails);
             let kin = WheelsetKinematics {
                 pos: [x[i0], x[i0 + 1], x[i0 + 2]],
                 vel: [x[n + i0], x[n + i0 + 1], x[n + i0 + 2]],
@@ -1113,8 +1115,9 @@ impl CarModel {
                 curvature: tp.curvature,
             };
             for side in 0..2 {
-                let c = wheel_contacts(&self.table, self.creep, &self.law, side, &kin, &rails)
-                    .map_err(|message| VehicleError::Model { t, message })?;
+                let c =
+                    wheel_contacts(&self.table, self.creep, &self.law, side, &kin, &rails, tilt)
+                        .map_err(|message| VehicleError::Model { t, message })?;
                 let Some(c) = c else {
                     return Err(VehicleError::Model {
                         t,

@@ -384,8 +384,16 @@ pub struct ContactLaw {
     pub shear_modulus: f64,
 }
 
-/// Evaluates both contacts of one wheel (`side` 0 left, 1 right). Returns `Ok(None)`
-/// when the wheelset is outside the table (derailed).
+/// Sine and cosine of the tilt of the rail pair under a wheelset: the two rails' height
+/// difference turns the contact frames with it (cross-level acts like a local cant). One
+/// per wheelset and evaluation, shared by its four contacts.
+pub fn rail_tilt(rails: &RailOffsets) -> (f64, f64) {
+    ((rails.vertical[0] - rails.vertical[1]) / RAIL_SPACING).sin_cos()
+}
+
+/// Evaluates both contacts of one wheel (`side` 0 left, 1 right), `tilt` from
+/// [`rail_tilt`] of the same `rails`. Returns `Ok(None)` when the wheelset is outside the
+/// table (derailed).
 pub fn wheel_contacts(
     table: &ContactTable,
     creep: &CreepTable,
@@ -393,6 +401,7 @@ pub fn wheel_contacts(
     side: usize,
     k: &WheelsetKinematics,
     rails: &RailOffsets,
+    tilt: (f64, f64),
 ) -> Result<Option<[ContactState; 2]>, String> {
     let y_rel = k.pos[1] - rails.lateral[side];
     let Some(primary) = table.lookup(side, 0, y_rel) else {
@@ -402,9 +411,6 @@ pub fn wheel_contacts(
         return Ok(None);
     };
     let approach_v = primary[F_H] - (k.pos[2] + primary[F_ARM] * k.roll) + rails.vertical[side];
-    // The two rails' height difference tilts the rail pair under the wheelset: the
-    // contact frames turn with it (cross-level acts like a local cant).
-    let tilt = (rails.vertical[0] - rails.vertical[1]) / RAIL_SPACING;
     let mut out = [ContactState::default(); 2];
     for (c, fields) in [primary, second].iter().enumerate() {
         let dv = approach_v - fields[F_GAP];
@@ -423,7 +429,7 @@ fn one_contact(
     law: &ContactLaw,
     side: usize,
     k: &WheelsetKinematics,
-    tilt: f64,
+    tilt: (f64, f64),
 ) -> Result<ContactState, String> {
     let gamma = f[F_GAMMA];
     let (sg, cg) = gamma.sin_cos();
@@ -438,7 +444,7 @@ fn one_contact(
     let (a, b) = (f[F_A] * n13, f[F_B] * n13);
     // Normal from the rail into the wheel: the flange side is inward (-y on the left).
     let side_sign = if side == 0 { -1.0 } else { 1.0 };
-    let (st, ct) = tilt.sin_cos();
+    let (st, ct) = tilt;
     let rot = |y: f64, z: f64| [0.0, y * ct - z * st, y * st + z * ct];
     let nrm = rot(side_sign * sg, cg);
     // Rolling direction of the yawed wheel and the lateral axis y = n x t (Kalker's
