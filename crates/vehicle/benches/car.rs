@@ -1,6 +1,6 @@
 //! The cars' time-loop costs: one right-hand side and one step of the unpowered car
-//! (RK4, 4e-4 s), one multi-rate step of the motor car (drives in 20 steps of 2e-5 s,
-//! then the car's RK4 step), on S1002 wheels and 60E1 rails at 1:40 with the German
+//! (RK4, 4e-4 s), one multi-rate step of the motor car (drives in 20 steps of 2e-5 s, or
+//! in the cycle's 10 of 4e-5 s, then the car's RK4 step), on S1002 wheels and 60E1 rails at 1:40 with the German
 //! low-interference irregularities replaced by a fixed 2 m sine (the kernels do not
 //! depend on the series).
 
@@ -102,6 +102,16 @@ fn bench_cars(c: &mut Criterion) {
     c.bench_function("motor_car_multirate_step_4e-4", |b| {
         b.iter(|| {
             motor.advance_drives(tm, black_box(&mut xm), dt, 20);
+            if rkm.step(&mut motor, tm, &mut xm, dt).is_err() {
+                eprintln!("step failed at t = {tm}");
+            }
+            tm += dt;
+        })
+    });
+    // The cycle's drive step, 4e-5 s: 10 drive steps per car step.
+    c.bench_function("motor_car_multirate_step_4e-4_drives_4e-5", |b| {
+        b.iter(|| {
+            motor.advance_drives(tm, black_box(&mut xm), dt, 10);
             if rkm.step(&mut motor, tm, &mut xm, dt).is_err() {
                 eprintln!("step failed at t = {tm}");
             }
