@@ -99,25 +99,21 @@ fn bench_cars(c: &mut Criterion) {
         return;
     };
     let mut tm = 0.0;
-    c.bench_function("motor_car_multirate_step_4e-4", |b| {
-        b.iter(|| {
-            motor.advance_drives(tm, black_box(&mut xm), dt, 20);
-            if rkm.step(&mut motor, tm, &mut xm, dt).is_err() {
-                eprintln!("step failed at t = {tm}");
-            }
-            tm += dt;
-        })
-    });
-    // The cycle's drive step, 4e-5 s: 10 drive steps per car step.
-    c.bench_function("motor_car_multirate_step_4e-4_drives_4e-5", |b| {
-        b.iter(|| {
-            motor.advance_drives(tm, black_box(&mut xm), dt, 10);
-            if rkm.step(&mut motor, tm, &mut xm, dt).is_err() {
-                eprintln!("step failed at t = {tm}");
-            }
-            tm += dt;
-        })
-    });
+    // 20 drive steps of 2e-5 s, and the cycle's 10 of 4e-5 s.
+    for (name, substeps) in [
+        ("motor_car_multirate_step_4e-4", 20),
+        ("motor_car_multirate_step_4e-4_drives_4e-5", 10),
+    ] {
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                motor.advance_drives(tm, black_box(&mut xm), dt, substeps);
+                if rkm.step(&mut motor, tm, &mut xm, dt).is_err() {
+                    eprintln!("step failed at t = {tm}");
+                }
+                tm += dt;
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench_cars);
