@@ -77,8 +77,8 @@ class CycleConfig:
     max_step_depth
         If set, a step is shortened so that no point of either car's profile wears deeper
         than this, m (both cars take the same, the faster-wearing car's, distance). Not
-        the default: at 40 um (half the steps) the final depths are 4 to 8 % off the
-        1500-km steps' (VALIDATION.md, "Mileage step and sampling rate").
+        the default: at 40 um (half the steps) the final profiles are 4.3 % off the 1500-km
+        steps' in L2 (VALIDATION.md, "Mileage step and sampling rate").
     speed
         Running speed, m/s (paper: 300 km/h).
     spectrum
