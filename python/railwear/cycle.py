@@ -839,20 +839,23 @@ def _one_step(
                 "checkpoint keeps the finished steps."
             ) from exc
     ds = float(grid[1] - grid[0])
-    rates = {car: _line_rate(cases, [outputs[(car, c.name)] for c in cases]) for car in cfg.cars}
+    # Each car's wear per metre of line, smoothed as applied (the filter is linear and its
+    # clamp at zero commutes with a positive distance).
+    per_car = {car: [outputs[(car, c.name)] for c in cases] for car in cfg.cars}
+    rates = {car: _smoothed(_line_rate(cases, per_car[car]), ds, cfg.smoothing) for car in cfg.cars}
     # One distance for both cars, so that their steps stay at the same mileages: the
     # longest step, cut to the end of the cycle and, with `max_step_depth`, to where the
-    # faster-wearing car's deepest point (of the smoothed depth, as applied) reaches it.
+    # faster-wearing car's deepest point reaches it.
     start = result.mileage[cfg.cars[0]][-1]
     distance = min(cfg.step_distance, cfg.total_distance - start)
     if cfg.max_step_depth is not None:
-        deepest = max(float(_smoothed(rates[car], ds, cfg.smoothing).max()) for car in cfg.cars)
+        deepest = max(float(rates[car].max()) for car in cfg.cars)
         if deepest > 0:
             distance = min(distance, max(cfg.max_step_depth / deepest, MIN_STEP))
     for car in cfg.cars:
-        depth = _smoothed(rates[car] * distance, ds, cfg.smoothing)
-        regions_per_m = _line_rate(cases, [outputs[(car, c.name)] for c in cases], regions=True)
-        regions = np.array([_smoothed(d * distance, ds, cfg.smoothing) for d in regions_per_m])
+        depth = rates[car] * distance
+        regions_per_m = _line_rate(cases, per_car[car], regions=True)
+        regions = np.array([_smoothed(d, ds, cfg.smoothing) * distance for d in regions_per_m])
         regions = regions if regions.size else None
         prof = result.profiles[car][-1]
         try:
@@ -863,10 +866,10 @@ def _one_step(
                 f"({exc})"
             )
             return
-        energy = np.array([outputs[(car, c.name)]["energy_leading"] for c in cases])
-        gear_keys = outputs[(car, cases[0].name)]["gear"].keys()
-        gear = {k: np.array([outputs[(car, c.name)]["gear"][k] for c in cases]) for k in gear_keys}
-        case_depth = np.array([outputs[(car, c.name)]["depth_per_m"] for c in cases])
+        outs = per_car[car]
+        energy = np.array([o["energy_leading"] for o in outs])
+        gear = {k: np.array([o["gear"][k] for o in outs]) for k in outs[0]["gear"]}
+        case_depth = np.array([o["depth_per_m"] for o in outs])
         result.steps[car].append(
             StepResult(start + distance, depth, energy, gear, case_depth, regions)
         )
@@ -883,7 +886,7 @@ def _error_attrs(exc: RailwearError) -> dict[str, object]:
 
 def checkpoint_steps(folder: str | os.PathLike[str]) -> int:
     """Return how many mileage steps the checkpoint in ``folder`` holds (0 if none)."""
-    return len(sorted((Path(folder) / CHECKPOINT).glob("step-*.npz")))
+    return sum(1 for _ in (Path(folder) / CHECKPOINT).glob("step-*.npz"))
 
 
 def _config_json(cfg: CycleConfig) -> str:

@@ -585,13 +585,19 @@ mod tests {
         Ok(())
     }
 
-    #[test]
-    fn stiffness_slope_matches_finite_difference() -> Result<(), GearError> {
-        for g in [
+    /// The traction pair, a spur pair and two helical pairs (overlap ratios about 1 and 2).
+    fn pairs() -> Result<[GearPair; 4], GearError> {
+        Ok([
             GearPair::traction_300kmh()?,
             GearPair::new(spur(23, 61))?,
             GearPair::new(helical(27.0, 14e-3))?,
-        ] {
+            GearPair::new(helical(12.0, 60e-3))?,
+        ])
+    }
+
+    #[test]
+    fn stiffness_slope_matches_finite_difference() -> Result<(), GearError> {
+        for g in pairs()? {
             let cycle = MeshCycle::new(&g);
             let k = g.mesh_stiffness();
             let h = 1e-6;
@@ -616,12 +622,7 @@ mod tests {
 
     #[test]
     fn the_pattern_table_reproduces_the_line_sums() -> Result<(), GearError> {
-        for g in [
-            GearPair::traction_300kmh()?,
-            GearPair::new(spur(23, 61))?,
-            GearPair::new(helical(27.0, 14e-3))?,
-            GearPair::new(helical(12.0, 60e-3))?,
-        ] {
+        for g in pairs()? {
             let cycle = MeshCycle::new(&g);
             let table = PatternTable::new(&cycle);
             let mut worst = 0.0_f64;

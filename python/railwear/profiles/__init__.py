@@ -25,7 +25,7 @@ import os
 from railwear.errors import ProfileError
 from railwear.profiles.formats import SUFFIXES, read, write
 from railwear.profiles.profile import Profile
-from railwear.profiles.standard import available, load
+from railwear.profiles.standard import available, known, load
 
 __all__ = ["Profile", "available", "load", "names_a_file", "read", "resolve", "write"]
 
@@ -45,20 +45,19 @@ def resolve(spec: str | os.PathLike[str]) -> Profile:
     text = os.fspath(spec)
     if names_a_file(text):
         return read(text)
-    try:
+    if known(text):
         return load(text)
-    except ProfileError as exc:
-        if os.path.isfile(text):
-            raise ProfileError(
-                f"{text} is a file, but {os.path.splitext(text)[1] or 'no suffix'!s} is not a "
-                f"profile format: the suffix says the format ({', '.join(SUFFIXES)})",
-                path=text,
-            ) from exc
-        if "unknown profile" in str(exc):
-            raise ProfileError(
-                f"{exc}; or a profile file ({', '.join(SUFFIXES)})", path=text
-            ) from exc
-        raise
+    if os.path.isfile(text):
+        raise ProfileError(
+            f"{text} is a file, but {os.path.splitext(text)[1] or 'no suffix'!s} is not a "
+            f"profile format: the suffix says the format ({', '.join(SUFFIXES)})",
+            path=text,
+        )
+    raise ProfileError(
+        f"unknown profile {text!r}; available: {', '.join(available())} (alias UIC60), or a "
+        f"profile file ({', '.join(SUFFIXES)})",
+        path=text,
+    )
 
 
 def names_a_file(spec: str | os.PathLike[str]) -> bool:

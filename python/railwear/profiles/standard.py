@@ -52,7 +52,15 @@ from railwear.errors import InvalidArgumentError, ProfileError
 from railwear.profiles.formats import read_simpack
 from railwear.profiles.profile import Profile
 
-__all__ = ["DEFAULT_RAIL", "DEFAULT_WHEEL", "available", "load", "rail_60e1_height", "s1002_height"]
+__all__ = [
+    "DEFAULT_RAIL",
+    "DEFAULT_WHEEL",
+    "available",
+    "known",
+    "load",
+    "rail_60e1_height",
+    "s1002_height",
+]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -368,6 +376,12 @@ _UNAVAILABLE = {
 
 def _key(name: str) -> str:
     return "".join(ch for ch in name.upper() if ch not in " -_")
+
+
+def known(name: str) -> bool:
+    """Whether ``name`` names a profile :func:`load` knows: built in, or known unavailable."""
+    key = _key(name)
+    return key in _ALIASES or key in _UNAVAILABLE
 
 
 def available() -> list[str]:
