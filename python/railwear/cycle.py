@@ -798,11 +798,12 @@ def _one_step(
     conf["cars"] = list(cfg.cars)
     jobs = {}
     # Longest runs first, so that no core waits at the end of the step for one long run
-    # started last (the motor car's runs, with their drives, take about twice as long
-    # as the unpowered car's on the same case; a run's time grows with its length).
+    # started last (the motor car's runs, with their drives, take about 1.4 times as long
+    # as the unpowered car's on the same case, BENCHMARKS.md "Speed of a cycle step"; a
+    # run's time grows with its length).
     order = sorted(
         ((car, case) for car in cfg.cars for case in cases),
-        key=lambda cc: -cc[1].length * (2.0 if cc[0] == "motor" else 1.0),
+        key=lambda cc: -cc[1].length * (1.4 if cc[0] == "motor" else 1.0),
     )
     for car, case in order:
         prof = result.profiles[car][-1]
