@@ -192,7 +192,9 @@ def test_critical_speed_is_above_300_kmh():
 
 def test_adaptive_integrator_agrees_with_rk4():
     irr = track.generate_irregularities(track.german_high_speed("low"), 1000.0, seed=3)
-    a = vehicle.simulate(CAR, length=120.0, irregularities=irr)
+    # RK4 at 4e-4 s (wheel-load std 4.3 % from 1e-4 s on the worst wheel of this short
+    # window; 5.0 % at the default 6.7e-4 s).
+    a = vehicle.simulate(CAR, length=120.0, irregularities=irr, dt=4e-4)
     b = vehicle.simulate(CAR, length=120.0, irregularities=irr, integrator="dopri5")
     late = a.position > 60.0
     np.testing.assert_allclose(
@@ -222,7 +224,11 @@ def test_tightest_paper_curve_with_irregularities(kind):
 
 def test_flange_climbing_stops_the_run_naming_time_and_place():
     v = 800 / 3.6
-    with pytest.raises(SimulationError, match="derailment quotient") as info:
+    # At the default step it is run once more at half the step, with a warning.
+    with (
+        pytest.warns(RuntimeWarning, match="running again at"),
+        pytest.raises(SimulationError, match="derailment quotient") as info,
+    ):
         vehicle.simulate(CAR, length=v * 2.0, speed=v, initial_lateral=0.007, output_rate=200)
     assert "s = " in str(info.value) and info.value.time > 0
 
@@ -270,3 +276,24 @@ def test_a_remembered_contact_table_is_the_one_of_its_profiles():
     ]
     np.testing.assert_array_equal(runs[0].radius, runs[2].radius)
     assert not np.array_equal(runs[0].radius, runs[1].radius)
+
+
+def test_the_default_step_is_the_cars_and_divides_the_sampling_interval():
+    assert MOTOR.time_step == vehicle.DRIVEN_DT and CAR.time_step == vehicle.DEFAULT_DT
+    assert MOTOR.drives == 4 and CAR.drives == 0
+    r = vehicle.simulate(CAR, length=20.0, output_rate=200.0)
+    # 6.7e-4 s does not divide 5 ms: the longest step below it that does, 5 ms / 8.
+    assert r.time_step == pytest.approx(5e-3 / 8, rel=1e-12)
+    np.testing.assert_allclose(np.diff(r.time), 5e-3, rtol=1e-9)
+
+
+def test_a_default_step_that_diverges_runs_again_at_half_the_step():
+    # A 40 kg rail mass puts the rail on the Hertz contact near 860 Hz: omega dt = 3.6 at
+    # the default step (RK4's limit 2.8), 1.8 at half of it.
+    light = vehicle.Car.preset("unpowered", {"track_mass": 40.0})
+    with pytest.warns(RuntimeWarning, match="running again at"):
+        r = vehicle.simulate(light, length=30.0)
+    assert r.time_step == pytest.approx(vehicle.DEFAULT_DT / 2)
+    assert np.all(np.isfinite(r.normal)) and r.position[-1] >= 29.9
+    with pytest.raises(SimulationError):
+        vehicle.simulate(light, length=30.0, dt=vehicle.DEFAULT_DT)

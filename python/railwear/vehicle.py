@@ -16,9 +16,10 @@ there is none).
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -26,13 +27,14 @@ from scipy.interpolate import CubicSpline
 
 from railwear import _core, geometry, profiles
 from railwear._args import scalar
-from railwear.errors import InvalidArgumentError
+from railwear.errors import InvalidArgumentError, SimulationError
 from railwear.materials import DRY_FRICTION
 from railwear.profiles import Profile
 from railwear.track import Irregularities, TrackCase
 
 __all__ = [
     "DEFAULT_DT",
+    "DRIVEN_DT",
     "DEFAULT_OUTPUT_RATE",
     "FRICTION",
     "Car",
@@ -44,12 +46,19 @@ __all__ = [
 
 FloatArray = npt.NDArray[np.float64]
 
-#: Time step of the unpowered car, s. Its fastest mode, the wheel on the Hertz contact
-#: against the rail mass (about 500 Hz), keeps omega dt = 1.3 below RK4's stability
-#: limit 2.8; measured on R 7000 m with German low irregularities at 300 km/h, 4e-4 s
-#: gives the wheel-load, lateral-force, creepage and wheelset-displacement statistics of
-#: 1e-4 s to 1 % (BENCHMARKS.md).
-DEFAULT_DT = 4e-4
+#: Time step of a car without drives (the unpowered car), s: a third of the 500 Hz
+#: sampling interval (and a sixth of the cycle's 250 Hz one). Its stiffest mode, the
+#: rail mass on the wheel's Hertz contact (about 445 to 555 Hz, 1.08e9 to 1.76e9 N/m),
+#: keeps omega dt at 1.9 to 2.3, inside RK4's stability limit 2.8: every case runs on the
+#: new and on the worn (210,000 km) LMA profiles, where at 8e-4 s two worn cases diverge.
+#: On the default cycle's first step it gives the wear depth of 1e-4 s to 0.30 % (L2) and
+#: the contact energy to 0.18 % (BENCHMARKS.md, "Step size").
+DEFAULT_DT = 2e-3 / 3
+#: Time step of a car with drives (the motor car), s: the multi-rate coupling of the
+#: drives (their mean torques held over a car step) keeps the gear statistics within
+#: 1 to 2.5 % of 1e-4 s at 4e-4 s, not at 6e-4 or 8e-4 s (BENCHMARKS.md, "Longer car
+#: steps").
+DRIVEN_DT = 4e-4
 #: Step of the motor car's drives inside each car step, s: 20 steps per gear-mesh period
 #: at 300 km/h (mesh frequency about 2.5 kHz; the pinion's mode on the mesh stiffness
 #: about 1.7 kHz); a time-varying mesh stiffness needs 10 to 20.
@@ -95,6 +104,8 @@ class Car:
         Weight per wheel, N.
     wheel_radius
         Nominal rolling radius, m.
+    drives
+        Number of motored axles with their drives (0 for the unpowered car).
     overrides
         The preset parameters changed from their defaults, ``(name, value)`` pairs.
 
@@ -107,6 +118,7 @@ class Car:
     elements: tuple[str, ...]
     static_wheel_load: float
     wheel_radius: float
+    drives: int = 0
     overrides: tuple[tuple[str, float], ...] = ()
 
     @classmethod
@@ -134,8 +146,17 @@ class Car:
             elements=tuple(d["elements"]),
             static_wheel_load=float(d["static_wheel_load"]),
             wheel_radius=float(d["wheel_radius"]),
+            drives=int(d["drives"]),
             overrides=overrides,
         )
+
+    @property
+    def time_step(self) -> float:
+        """The car's default time step, s.
+
+        :data:`DRIVEN_DT` with drives, else :data:`DEFAULT_DT`.
+        """
+        return DRIVEN_DT if self.drives else DEFAULT_DT
 
     def parameters(self) -> dict[str, float]:
         """Return every preset parameter of this car by name (SI units)."""
@@ -182,6 +203,9 @@ class VehicleResult:
         Arc length of the car centre, m.
     speed
         Running speed, m/s.
+    time_step
+        The time step the run took, s (half the car's default where the default
+        diverged; :func:`simulate`).
     normal, a, b, xi, eta, phi, fx, fy, mz, wheel_y, radius, angle
         Per sample, wheel and contact slot (shape (n, wheels, 2)): normal force (N),
         contact semi-axes along and across the rolling direction (m), creepages
@@ -213,6 +237,7 @@ class VehicleResult:
     time: FloatArray
     position: FloatArray
     speed: float
+    time_step: float
     normal: FloatArray
     a: FloatArray
     b: FloatArray
@@ -276,7 +301,7 @@ def simulate(
     speed: float = 300 / 3.6,
     length: float | None = None,
     irregularities: Irregularities | None = None,
-    dt: float = DEFAULT_DT,
+    dt: float | None = None,
     output_rate: float = DEFAULT_OUTPUT_RATE,
     start: float = 0.0,
     mu: float = FRICTION,
@@ -305,9 +330,11 @@ def simulate(
     irregularities
         Rail irregularities; a perfect track when None.
     dt
-        RK4 step, s.
+        RK4 step, s. None: the car's :attr:`Car.time_step`, shortened where needed to a
+        whole number of steps per output sample.
     output_rate
-        Samples per second of the recorded histories (rounded to a whole number of steps).
+        Samples per second of the recorded histories (rounded to a whole number of steps
+        of a ``dt`` given).
     start
         Arc length of the car centre at t = 0, m.
     mu
@@ -340,10 +367,14 @@ def simulate(
 
     """
     v = scalar("speed", speed)
-    step = scalar("dt", dt)
     rate = scalar("output_rate", output_rate)
     if not (math.isfinite(rate) and rate > 0):
         raise InvalidArgumentError("`output_rate` must be > 0", argument="output_rate")
+    if dt is None:
+        # The longest step within the car's that divides the sampling interval.
+        step = 1.0 / (rate * math.ceil(1.0 / (rate * car.time_step) - 1e-9))
+    else:
+        step = scalar("dt", dt)
     if not (math.isfinite(v) and v > 0):
         raise InvalidArgumentError("`speed` must be > 0", argument="speed", value=v)
     if not (math.isfinite(step) and step > 0):
@@ -397,46 +428,61 @@ def simulate(
         "gauge_depth": geometry.GAUGE_DEPTH,
         "inclination": scalar("inclination", inclination),
     }
-    output_every = max(1, round(1.0 / (rate * step)))
-    if drive_step is None:
-        substeps = 1
-    else:
-        h = scalar("drive_step", drive_step)
-        if not (math.isfinite(h) and 0 < h <= step):
-            raise InvalidArgumentError(
-                "`drive_step` must be > 0 and <= dt", argument="drive_step", value=h
-            )
-        substeps = max(1, round(step / h))
-    d = _core.car_simulate(
-        car.kind,
-        dict(car.overrides),
-        _c(w.y),
-        _c(w.z),
-        _c(r.y),
-        _c(r.z),
-        mounting,
-        float(s_grid[0]),
-        float(s_grid[1] - s_grid[0]) if s_grid.size == 2 else TRACK_DS,
-        _c(kappa),
-        _c(cant),
-        irr_s0,
-        irr_ds,
-        [_c(a) for a in irr],
-        v,
-        s0,
-        run_length / v,
-        step,
-        int(output_every),
-        scalar("mu", mu),
-        TABLE_Y_MAX,
-        TABLE_DY,
-        QUOTIENT_LIMIT,
-        scalar("initial_lateral", initial_lateral),
-        int(substeps),
-        str(integrator),
-        scalar("rtol", rtol),
-        scalar("atol", atol),
-    )
+    h = None if drive_step is None else scalar("drive_step", drive_step)
+    if h is not None and not (math.isfinite(h) and 0 < h <= step):
+        raise InvalidArgumentError(
+            "`drive_step` must be > 0 and <= dt", argument="drive_step", value=h
+        )
+
+    def run(step: float) -> dict[str, Any]:
+        output_every = max(1, round(1.0 / (rate * step)))
+        substeps = 1 if h is None else max(1, round(step / h))
+        return _core.car_simulate(
+            car.kind,
+            dict(car.overrides),
+            _c(w.y),
+            _c(w.z),
+            _c(r.y),
+            _c(r.z),
+            mounting,
+            float(s_grid[0]),
+            float(s_grid[1] - s_grid[0]) if s_grid.size == 2 else TRACK_DS,
+            _c(kappa),
+            _c(cant),
+            irr_s0,
+            irr_ds,
+            [_c(a) for a in irr],
+            v,
+            s0,
+            run_length / v,
+            step,
+            int(output_every),
+            scalar("mu", mu),
+            TABLE_Y_MAX,
+            TABLE_DY,
+            QUOTIENT_LIMIT,
+            scalar("initial_lateral", initial_lateral),
+            int(substeps),
+            str(integrator),
+            scalar("rtol", rtol),
+            scalar("atol", atol),
+        )
+
+    try:
+        d = run(step)
+    except SimulationError as exc:
+        if dt is not None:
+            raise
+        # The default step is near the stability limit of the stiffest mode for some
+        # parameters or worn profiles: once more at half the step, said aloud.
+        warnings.warn(
+            f"{car.kind} car at the default step {step:.3g} s: {exc}; running again at "
+            f"{step / 2:.3g} s",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+        step /= 2
+        d = run(step)
     contacts = d["contacts"]
     fields = _core.car_info(car.kind, dict(car.overrides))["contact_fields"]
     per = {name: np.ascontiguousarray(contacts[..., k]) for k, name in enumerate(fields)}
@@ -449,6 +495,7 @@ def simulate(
         time=d["time"],
         position=d["position"],
         speed=v,
+        time_step=step,
         coordinates=d["coordinates"],
         bodies=car.bodies,
         gear_statistics=dict(d["gear_statistics"]),

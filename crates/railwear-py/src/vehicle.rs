@@ -285,6 +285,10 @@ fn car_info<'py>(
     )?;
     d.set_item("static_wheel_load", preset::static_wheel_load(&spec))?;
     d.set_item("wheel_radius", spec.wheel_radius)?;
+    d.set_item(
+        "drives",
+        spec.traction.as_ref().map_or(0, |t| t.drives.len()),
+    )?;
     d.set_item("contact_fields", CONTACT_FIELDS.to_vec())?;
     d.set_item("gear_fields", GEAR_FIELDS.to_vec())?;
     d.set_item(

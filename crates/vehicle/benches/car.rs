@@ -82,16 +82,18 @@ fn bench_cars(c: &mut Criterion) {
     let Ok(mut rk) = Rk4::new(x.len()) else {
         return;
     };
-    let dt = 4e-4;
+    // The unpowered car's step as the cycle takes it (vehicle.DEFAULT_DT, 2e-3 / 3 s).
+    let du = 2e-3 / 3.0;
     let mut t = 0.0;
-    c.bench_function("unpowered_car_rk4_step_4e-4", |b| {
+    c.bench_function("unpowered_car_rk4_step_6.7e-4", |b| {
         b.iter(|| {
-            if rk.step(&mut car, t, black_box(&mut x), dt).is_err() {
+            if rk.step(&mut car, t, black_box(&mut x), du).is_err() {
                 eprintln!("step failed at t = {t}");
             }
-            t += dt;
+            t += du;
         })
     });
+    let dt = 4e-4;
     let Some((mut motor, mut xm)) = model(true) else {
         return;
     };
