@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from railwear import cycle, results, sweep
+from railwear import analysis, cycle, results, sweep
 from railwear.__main__ import main
 from railwear.errors import InvalidArgumentError, MissingDependencyError, SpecError
 from railwear.sweep_spec import SweepSpec, config_from_json, config_to_json
@@ -702,3 +702,11 @@ def test_the_readme_example_is_a_valid_spec():
     text = readme[readme.index("```toml\n") + 8 :]
     s = SweepSpec.from_dict(tomllib.loads(text[: text.index("```")]))
     assert len(s.runs()) == 2 * 2 * 2 * 16
+
+
+def test_the_sensitivity_analysis_and_the_figures_do_not_import_the_sweep():
+    # plots -> analysis and sweep -> (analysis, plots): no import cycle between them.
+    code = "import sys, railwear.plots, railwear.analysis; print('railwear.sweep' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+    assert sweep.sensitivities is analysis.sensitivities and sweep.CARS == analysis.CARS

@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
+from railwear.analysis import CARS, ranking, sensitivities, value_text  # noqa: E402
 from railwear.results import PAPER  # noqa: E402
 
 if TYPE_CHECKING:
@@ -454,8 +455,6 @@ def sweep_figures(result: SweepResult) -> list[Path]:
     stopped early hollow; the mean per listed value joined), and ``sensitivity.png``.
     Returns the paths written, in ``result.out``.
     """
-    from railwear.sweep import CARS, ranking, sensitivities, value_text
-
     shown = [r for r in result.records if r.status in ("done", "stopped") and r.max_depth]
     if not shown:
         return []
@@ -508,15 +507,15 @@ def sweep_figures(result: SweepResult) -> list[Path]:
         fig.savefig(path)
         plt.close(fig)
         paths.append(path)
-    ranking = ranking(sensitivities(result))
-    if ranking:
-        fig, ax = plt.subplots(figsize=(6.4, 1.2 + 0.45 * len(ranking)), dpi=110)
+    ranked = ranking(sensitivities(result))
+    if ranked:
+        fig, ax = plt.subplots(figsize=(6.4, 1.2 + 0.45 * len(ranked)), dpi=110)
         h = 0.8 / max(len(cars), 1)
         for i, car in enumerate(cars):
-            ys = np.arange(len(ranking)) + (i - (len(cars) - 1) / 2) * h
-            scores = [per[car].score if car in per else 0.0 for _, per in ranking]
+            ys = np.arange(len(ranked)) + (i - (len(cars) - 1) / 2) * h
+            scores = [per[car].score if car in per else 0.0 for _, per in ranked]
             ax.barh(ys, scores, height=h, color=style[car][1], label=f"{car} car")
-        ax.set_yticks(range(len(ranking)), [k for k, _ in ranking])
+        ax.set_yticks(range(len(ranked)), [k for k, _ in ranked])
         ax.invert_yaxis()
         ax.set_xlim(0, 1)
         ax.set_xlabel("|Spearman rho| (numbers) or correlation ratio (categories)")
