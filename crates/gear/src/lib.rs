@@ -91,6 +91,29 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, GearError>
     }
 }
 
+/// Every entry of `values` finite (and non-negative when `non_negative`), else an error
+/// naming the first offending one.
+pub(crate) fn check_entries(
+    name: &'static str,
+    values: &[f64],
+    non_negative: bool,
+) -> Result<(), GearError> {
+    let bad = |v: &f64| !v.is_finite() || (non_negative && *v < 0.0);
+    match values.iter().position(bad) {
+        Some(index) => Err(GearError::InvalidEntry {
+            name,
+            index,
+            value: values[index],
+            reason: if non_negative {
+                "must be finite and >= 0"
+            } else {
+                "must be finite"
+            },
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Returns `Ok(value)` when `value` is finite and non-negative.
 pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, GearError> {
     if value.is_finite() && value >= 0.0 {

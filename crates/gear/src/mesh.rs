@@ -20,7 +20,7 @@
 
 use crate::geometry::GearPair;
 use crate::stiffness::{MeshCycle, Pattern, PatternTable, SPUR_EPS_BETA};
-use crate::{non_negative, positive, GearError, HelixFactorEdition};
+use crate::{check_entries, non_negative, positive, GearError, HelixFactorEdition};
 
 /// Which flank pair is in contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -254,29 +254,6 @@ impl MeshParams {
     /// Time-varying mesh stiffness k(phase) (N/m); same as [`GearPair::mesh_stiffness_at`].
     pub fn stiffness(&self, phase: f64) -> f64 {
         self.k_mean * self.cycle.pattern(phase).stiffness
-    }
-}
-
-/// Every entry of `values` finite (and non-negative when `non_negative`), else an error
-/// naming the first offending one.
-pub(crate) fn check_entries(
-    name: &'static str,
-    values: &[f64],
-    non_negative: bool,
-) -> Result<(), GearError> {
-    let bad = |v: &f64| !v.is_finite() || (non_negative && *v < 0.0);
-    match values.iter().position(bad) {
-        Some(index) => Err(GearError::InvalidEntry {
-            name,
-            index,
-            value: values[index],
-            reason: if non_negative {
-                "must be finite and >= 0"
-            } else {
-                "must be finite"
-            },
-        }),
-        None => Ok(()),
     }
 }
 

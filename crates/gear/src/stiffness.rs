@@ -98,7 +98,7 @@ impl GearPair {
 
     /// [`Self::mesh_stiffness_at`] for every phase of `phase` (checked finite).
     pub fn mesh_stiffness_many(&self, phase: &[f64]) -> Result<Vec<f64>, crate::GearError> {
-        crate::mesh::check_entries("phase", phase, false)?;
+        crate::check_entries("phase", phase, false)?;
         let cycle = MeshCycle::new(self);
         let k = self.mesh_stiffness();
         Ok(phase

@@ -85,7 +85,7 @@ impl GearPair {
         normal_force: &[f64],
         edition: HelixFactorEdition,
     ) -> Result<Vec<f64>, crate::GearError> {
-        crate::mesh::check_entries("normal_force", normal_force, true)?;
+        crate::check_entries("normal_force", normal_force, true)?;
         Ok(normal_force
             .iter()
             .map(|&f| self.nominal_contact_stress(f, edition))
