@@ -1,5 +1,6 @@
 """The unpowered car on the track: equilibrium, stability, curving, errors."""
 
+import functools
 import math
 
 import numpy as np
@@ -297,3 +298,29 @@ def test_a_default_step_that_diverges_runs_again_at_half_the_step():
     assert np.all(np.isfinite(r.normal)) and r.position[-1] >= 29.9
     with pytest.raises(SimulationError):
         vehicle.simulate(light, length=30.0, dt=vehicle.DEFAULT_DT)
+
+
+def test_the_unpowered_cars_default_step_gives_the_run_statistics_of_1e_4_s(monkeypatch):
+    # The cycle's R 7000 m case (LMA, TB/T 3352 x 2.07) at the default 6.7e-4 s and at
+    # 1e-4 s: wheel-load and lateral-force standard deviations and the mean lateral
+    # creepage of every wheel within 1 % (measured 0.58, 0.18 and 0.13 %, BENCHMARKS.md).
+    from railwear import cycle, profiles
+
+    cfg = cycle.CycleConfig()
+    case = next(c for c in cycle._cases(cfg) if c.name == "R7000")
+    wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.rail_profile)
+    default = cycle.simulate_case(cfg, CAR, case, wheel, rail)
+    assert default.time_step == vehicle.DEFAULT_DT
+    monkeypatch.setattr(vehicle, "simulate", functools.partial(vehicle.simulate, dt=1e-4))
+    fine = cycle.simulate_case(cfg, CAR, case, wheel, rail)
+
+    def stats(r):
+        late = r.position > 100.0
+        return [
+            r.track_fz.sum(axis=2)[late].std(axis=0),
+            r.track_fy.sum(axis=2)[late].std(axis=0),
+            np.abs(r.eta[late][:, :, 0]).mean(axis=0),
+        ]
+
+    for got, ref in zip(stats(default), stats(fine), strict=True):
+        np.testing.assert_allclose(got, ref, rtol=0.01)

@@ -52,7 +52,7 @@ FloatArray = npt.NDArray[np.float64]
 #: keeps omega dt at 1.9 to 2.3, inside RK4's stability limit 2.8: every case runs on the
 #: new and on the worn (210,000 km) LMA profiles, where at 8e-4 s two worn cases diverge.
 #: On the default cycle's first step it gives the wear depth of 1e-4 s to 0.30 % (L2) and
-#: the contact energy to 0.18 % (BENCHMARKS.md, "Step size").
+#: the contact energy to 0.18 % (BENCHMARKS.md, "The unpowered car at 6.7e-4 s").
 DEFAULT_DT = 2e-3 / 3
 #: Time step of a car with drives (the motor car), s: the multi-rate coupling of the
 #: drives (their mean torques held over a car step) keeps the gear statistics within
@@ -471,7 +471,8 @@ def simulate(
     try:
         d = run(step)
     except SimulationError as exc:
-        if dt is not None:
+        # Only RK4's fixed default step: dopri5 chooses its own steps.
+        if dt is not None or integrator != "rk4":
             raise
         # The default step is near the stability limit of the stiffest mode for some
         # parameters or worn profiles: once more at half the step, said aloud.

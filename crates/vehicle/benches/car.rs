@@ -1,5 +1,5 @@
 //! The cars' time-loop costs: one right-hand side and one step of the unpowered car
-//! (RK4, 4e-4 s), one multi-rate step of the motor car (drives in 20 steps of 2e-5 s, or
+//! (RK4, the cycle's 2e-3/3 s), one multi-rate step of the motor car (drives in 20 steps of 2e-5 s, or
 //! in the cycle's 10 of 4e-5 s, then the car's RK4 step), on S1002 wheels and 60E1 rails
 //! at 1:40 with the German low-interference irregularities replaced by a fixed 2 m sine
 //! (the kernels do not depend on the series).
