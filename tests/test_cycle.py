@@ -308,8 +308,9 @@ def test_the_irregularity_level_gives_the_papers_tangent_creep_forces():
     irr = track.generate_irregularities(track.china_ballastless(), 2200.0, seed=cfg.seed)
     largest = {}
     for car in ("unpowered", "motor"):
+        model = vehicle.Car.preset(car)
         r = vehicle.simulate(
-            vehicle.Car.preset(car),
+            model,
             track.TrackCase.tangent(2000.0),
             profiles.load(cfg.wheel_profile),
             profiles.load(cfg.rail_profile),
@@ -319,7 +320,7 @@ def test_the_irregularity_level_gives_the_papers_tangent_creep_forces():
             flange_back=cfg.flange_back,
             drive_step=cfg.drive_step,
         )
-        keep = r.position > vehicle.CAR_HALF_LENGTH + vehicle.IRREGULARITY_FADE
+        keep = r.position > model.lead + vehicle.IRREGULARITY_FADE
         largest[car] = np.abs(r.fx[keep].sum(axis=2)).max()
     assert largest["unpowered"] == pytest.approx(9.2e3, rel=0.05)
     assert largest["motor"] == pytest.approx(13.2e3, rel=0.15)

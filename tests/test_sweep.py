@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -699,8 +700,8 @@ def test_the_readme_example_is_a_valid_spec():
     from pathlib import Path
 
     readme = (Path(__file__).parents[1] / "README.md").read_text()
-    text = readme[readme.index("```toml\n") + 8 :]
-    s = SweepSpec.from_dict(tomllib.loads(text[: text.index("```")]))
+    blocks = re.findall(r"```toml\n(.*?)```", readme, flags=re.S)
+    s = SweepSpec.from_dict(tomllib.loads(next(b for b in blocks if "[vary" in b)))
     assert len(s.runs()) == 2 * 2 * 2 * 16
 
 

@@ -234,16 +234,6 @@ def test_flange_climbing_stops_the_run_naming_time_and_place():
     assert "s = " in str(info.value) and info.value.time > 0
 
 
-def test_every_preset_number_has_a_unit_a_range_and_a_source():
-    rows = vehicle.car_parameters()
-    assert len(rows) > 60 and len({r.name for r in rows}) == len(rows)
-    for r in rows:
-        assert r.unit and len(r.source) > 10 and math.isfinite(r.value), r.name
-        assert r.value > 0 if r.positive else r.value >= 0, r.name
-    names = {r.name for r in rows}
-    assert {"carbody_mass", "yaw_damper_c1", "primary_ky", "motor_mass"} <= names
-
-
 def test_a_changed_parameter_changes_the_car_and_bad_ones_are_named():
     heavier = vehicle.Car.preset("unpowered", {"carbody_mass": 45_862.5})
     extra = 2000.0 * 9.81 / 8  # the preset's g (m/s**2)

@@ -70,7 +70,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     parser = _cli.Parser(prog="railwear", description=__doc__, formatter_class=_cli.HelpFormatter)
-    sub = parser.add_subparsers(dest="command", metavar="{cycle,demo,calibrate,sweep}")
+    sub = parser.add_subparsers(dest="command", metavar="{cycle,demo,car,calibrate,sweep}")
     cyc = sub.add_parser(
         "cycle",
         help="wear both cars over a re-profiling cycle (the default)",
@@ -159,6 +159,23 @@ def _main(argv: list[str] | None) -> int:
         help="the demos of the pipeline's stages",
         description="The demos of the pipeline's stages, each with a PNG (a minute).",
     )
+    car = sub.add_parser(
+        "car",
+        help="show a car file, or write a built-in car as a file to edit",
+        description="railwear car show CAR: a summary of the car (bodies, elements, degrees "
+        "of freedom, wheel load, drives, parameters with units and sources) and a sketch "
+        "of its topology (PNG). railwear car write CAR FILE: the car as a car file to edit. "
+        f"CAR is a built-in car ({', '.join(vehicle.PRESETS)}) or a car file (.toml).",
+    )
+    car_sub = car.add_subparsers(dest="car_command", metavar="{show,write}", required=True)
+    show = car_sub.add_parser("show", help="summary and sketch of a car")
+    show.add_argument("car", help="a built-in car or a car file")
+    show.add_argument(
+        "--out", type=Path, default=Path("railwear-out"), help="folder of the sketch (railwear-out)"
+    )
+    write = car_sub.add_parser("write", help="write a car as a car file")
+    write.add_argument("car", help="a built-in car or a car file")
+    write.add_argument("file", type=Path, help="the car file to write (.toml)")
     from railwear import sweep
 
     sweep.add_arguments(sub.add_parser("sweep", help="parameter studies and Monte Carlo (Dask)"))
@@ -182,6 +199,11 @@ def _main(argv: list[str] | None) -> int:
         return sweep.main(args)
     if args.command == "calibrate":
         return _calibrate(args)
+    if args.command == "car":
+        try:
+            return _car(args)
+        except (RailwearError, OSError) as exc:
+            return _cli.fail(f"railwear car {args.car_command}", str(exc))
     if args.command == "demo":
         try:
             _contact_demo(args.out)
@@ -192,6 +214,40 @@ def _main(argv: list[str] | None) -> int:
         except RailwearError as exc:
             return _cli.fail("railwear demo", _cli.error_line(exc, {"out": "--out"}))
     return _cycle(args)
+
+
+def _car(args: argparse.Namespace) -> int:
+    """Run ``railwear car show|write``."""
+    car = vehicle.Car.load(args.car)
+    if args.car_command == "write":
+        if args.file.suffix != ".toml":
+            raise RailwearError(f"{args.file}: a car file ends in .toml")
+        print(f"wrote {car.to_file(args.file)}")
+        return 0
+    lay = car.layout()
+    kinds = {k: lay.body_kinds.count(k) for k in dict.fromkeys(lay.body_kinds)}
+    types = {t: lay.element_types.count(t) for t in dict.fromkeys(lay.element_types)}
+    print(f"{car.name} ({car.source})")
+    print(
+        f"  {car.dof} degrees of freedom; bodies: "
+        + ", ".join(f"{n} {k}" for k, n in kinds.items())
+        + "; elements: "
+        + ", ".join(f"{n} {t}" for t, n in types.items())
+    )
+    print(
+        f"  mass {sum(lay.body_masses) / 1e3:.2f} t, static wheel load "
+        f"{car.static_wheel_load / 1e3:.2f} kN, wheel radius {car.wheel_radius * 1e3:.0f} mm, "
+        f"wheelsets at {', '.join(f'{x:+.2f}' for x in car.wheelset_positions)} m, "
+        f"{car.drives} drives"
+    )
+    rows = car.parameter_table()
+    print(f"  {len(rows)} parameters:")
+    width = max((len(r.name) for r in rows), default=0)
+    for r in rows:
+        print(f"    {r.name:<{width}} {r.value:<12.6g} {r.unit:<8} {r.source}")
+    png = plots.car_layout(car, args.out / f"car-{car.label}.png")
+    print(f"  wrote {png}")
+    return 0
 
 
 def _default_scale() -> str:

@@ -94,12 +94,15 @@ def drivetrain_preset_crh380a() -> dict[str, Any]: ...
 def drivetrain_simulate(
     params_dict: dict[str, Any], speed: float, duration: float, dt: float, output_every: int
 ) -> dict[str, Any]: ...
-def car_info(car: str, parameters: dict[str, float]) -> dict[str, Any]: ...
-def car_parameters(
-    parameters: dict[str, float],
-) -> list[tuple[str, float, str, bool, str]]: ...
+
+CONTACT_FIELDS: list[str]
+GEAR_FIELDS: list[str]
+
+def car_build(text: str, file: str, parameters: dict[str, float]) -> dict[str, Any]: ...
+def car_render(text: str, file: str, parameters: dict[str, float]) -> str: ...
 def car_simulate(
-    car: str,
+    text: str,
+    file: str,
     parameters: dict[str, float],
     wheel_y: _F,
     wheel_z: _F,

@@ -68,7 +68,9 @@ class CycleConfig:
     Attributes
     ----------
     cars
-        Car presets to wear (``"motor"``, ``"unpowered"``).
+        Cars to wear: preset names (``"motor"``, ``"unpowered"``) or car file paths
+        (``.toml``, :meth:`railwear.vehicle.Car.from_file`); each is the car's key in the
+        results.
     total_distance
         Re-profiling mileage, m (paper: about 210,000 km).
     step_distance
@@ -119,9 +121,9 @@ class CycleConfig:
         :data:`railwear.geometry.FLANGE_BACK_S1002`, 1360 mm, is the mounting S1002 is
         designed for, with which the preset hunts: VALIDATION.md).
     car_parameters
-        Per car, preset parameters changed from their defaults, e.g.
+        Per car, parameters of its car file changed from their values there, e.g.
         ``{"motor": {"yaw_damper_c1": 1.2e6}}`` (names, units and sources:
-        :func:`railwear.vehicle.car_parameters`).
+        :meth:`railwear.vehicle.Car.parameter_table`).
     case_length
         If set, each track case is shortened to this length, m (for quick runs); the
         case weights are kept.
@@ -264,8 +266,15 @@ class CycleConfig:
             raise InvalidArgumentError(
                 f"`irregularity_scale` must be >= 0, got {scale!r}", argument="irregularity_scale"
             )
-        if not self.cars or any(c not in ("motor", "unpowered") for c in self.cars):
-            raise InvalidArgumentError(f"unknown car in {self.cars!r}", argument="cars")
+        if not self.cars or len(set(self.cars)) != len(self.cars):
+            raise InvalidArgumentError(
+                f"`cars` must name one car or more, each once: {self.cars!r}", argument="cars"
+            )
+        for c in self.cars:
+            try:
+                vehicle.Car.load(c)
+            except InvalidArgumentError as exc:
+                raise InvalidArgumentError(f"`cars`: {exc}", argument="cars") from exc
         if self.spectrum not in _SPECTRA:
             raise InvalidArgumentError(
                 f"`spectrum` must be one of {sorted(_SPECTRA)}", argument="spectrum"
@@ -292,7 +301,7 @@ class CycleConfig:
                     argument="car_parameters",
                 )
             try:
-                vehicle.car_parameters(overrides)
+                vehicle.Car.load(car, overrides)
             except InvalidArgumentError as exc:
                 raise InvalidArgumentError(
                     f"`car_parameters` of the {car} car: {exc}", argument="car_parameters"
@@ -455,7 +464,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     and out is plain data.
     """
     cfg = CycleConfig(**task["config"])  # type: ignore[arg-type]
-    car = vehicle.Car.preset(str(task["car"]), cfg.car_parameters.get(str(task["car"])))
+    car = vehicle.Car.load(str(task["car"]), cfg.car_parameters.get(str(task["car"])))
     case = track.TrackCase(**task["case"])  # type: ignore[arg-type]
     wheel = Profile(np.asarray(task["wheel_y"]), np.asarray(task["wheel_z"]), "wheel", "worn")
     rail = Profile(
@@ -469,7 +478,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     # Wear counts over the run after the irregularities have faded in, and separately
     # for the lead-in tangent and the rest (transition and curve): the line is weighted
     # by section (see `_line_rate`).
-    settle = vehicle.CAR_HALF_LENGTH + vehicle.IRREGULARITY_FADE
+    settle = car.lead + vehicle.IRREGULARITY_FADE
     keep = r.position > settle
     grid = np.asarray(task["grid"])
     # The patch's lateral axis lies along the profile's tangent: contacts and strips are
@@ -477,8 +486,8 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     s_contact = np.interp(r.wheel_y, wheel.y, wheel.arc_length)
     dt_sample = float(r.time[1] - r.time[0])
     wheels = r.normal.shape[1]
-    # The car centre is past the tangent once its front wheelset is (10 m ahead).
-    on_tangent = keep & (r.position + vehicle.CAR_HALF_LENGTH < case.tangent_length)
+    # The car centre is past the tangent once its front wheelset is (just ahead of it).
+    on_tangent = keep & (r.position + car.lead < case.tangent_length)
     on_curve = keep & ~on_tangent
 
     law: wear.Law = (

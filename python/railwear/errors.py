@@ -10,6 +10,7 @@ from __future__ import annotations
 __all__ = [
     "RailwearError",
     "InvalidArgumentError",
+    "CarFileError",
     "MissingDependencyError",
     "ProfileError",
     "SimulationError",
@@ -71,6 +72,42 @@ class SpecError(InvalidArgumentError):
 
     def __init__(self, message: str, *, field: str | None = None) -> None:
         super().__init__(message, argument=field)
+        self.field = field
+
+
+class CarFileError(InvalidArgumentError):
+    """A car file (:meth:`railwear.vehicle.Car.from_file`) is invalid.
+
+    The message names the file, the entry and the field, e.g. ``my-car.toml: element
+    "primary spring 1 left", field `k[2]`: `1.2 kg` is in kg, the field takes N/m``.
+
+    Parameters
+    ----------
+    message
+        What is wrong and where.
+    file
+        The file (or the name a text was given under).
+    entry
+        The entry: ``body "carbody"``, ``element "..."``, ``parameter "..."``,
+        ``traction.motor``, ``traction.drives[2]``, or ``document``.
+    field
+        The field to blame (``k[2]``, ``a.body``), if one is.
+
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str | None = None,
+        entry: str | None = None,
+        field: str | None = None,
+    ) -> None:
+        # A parameter's error is about that parameter, whichever of its fields.
+        name = entry[len('parameter "') : -1] if entry and entry.startswith('parameter "') else None
+        super().__init__(message, argument=name or field)
+        self.file = file
+        self.entry = entry
         self.field = field
 
 

@@ -21,8 +21,10 @@ if TYPE_CHECKING:
 
     from railwear.cycle import CycleResult
     from railwear.sweep import SweepResult
+    from railwear.vehicle import Car
 
 __all__ = [
+    "car_layout",
     "contact_geometry",
     "creep_force_curves",
     "cycle_figures",
@@ -228,6 +230,96 @@ def vehicle_runs(
         ax.grid(True, alpha=0.3)
     _legend_right(axes[0], fontsize=8)
     axes[0].set_title(title)
+    return _save(fig, path)
+
+
+#: Marker and colour of each body kind, colour of each element type in the car sketch.
+BODY_STYLE = {
+    "rigid": ("s", "tab:blue"),
+    "wheelset": ("o", "black"),
+    "axle_box": ("D", "tab:gray"),
+    "spin": ("*", "tab:purple"),
+}
+ELEMENT_COLOR = {"spring": "tab:green", "damper": "tab:orange", "bump_stop": "tab:red"}
+
+
+def car_layout(car: Car, path: Path) -> Path:
+    """Sketch a car's topology: side view and plan view of its bodies and elements.
+
+    Bodies are drawn at their centres (marker by kind, size by mass), each element at
+    its place with thin lines to the centres of the two bodies it connects; wheels are
+    drawn to scale in the side view.
+
+    Parameters
+    ----------
+    car
+        The car (:class:`railwear.vehicle.Car`).
+    path
+        PNG file to write.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    """
+    lay = car.layout()
+    pos = lay.body_positions
+    fig, axes = plt.subplots(
+        2, 1, figsize=(10, 6.5), dpi=120, sharex=True, gridspec_kw={"height_ratios": [1, 1.4]}
+    )
+    heaviest = max(lay.body_masses) or 1.0
+    for ax, k in ((axes[0], 2), (axes[1], 1)):
+        for (ia, ib), ty, ends in zip(
+            lay.element_bodies, lay.element_types, lay.element_ends, strict=True
+        ):
+            p = ends[0]
+            color = ELEMENT_COLOR.get(ty, "k")
+            for body in (ia, ib):
+                ax.plot([pos[body, 0], p[0]], [pos[body, k], p[k]], color=color, lw=0.5, alpha=0.6)
+            ax.plot(p[0], p[k], "|" if ty == "damper" else ".", color=color, ms=6)
+        for i, (kind, m) in enumerate(zip(lay.body_kinds, lay.body_masses, strict=True)):
+            marker, color = BODY_STYLE.get(kind, ("x", "k"))
+            size = 4 + 14 * (m / heaviest) ** 0.5
+            ax.plot(pos[i, 0], pos[i, k], marker, color=color, ms=size, mfc="none", mew=1.2)
+        ax.grid(True, alpha=0.3)
+    top = float(pos[:, 2].max())
+    for i, kind in enumerate(lay.body_kinds):
+        if kind == "wheelset":
+            d = 2 * car.wheel_radius
+            axes[0].add_patch(
+                matplotlib.patches.Ellipse(
+                    (pos[i, 0], pos[i, 2]), d, d, fill=False, lw=0.8, color="k"
+                )
+            )
+        if kind in ("rigid", "wheelset") and "housing" not in lay.bodies[i]:
+            axes[0].annotate(
+                lay.bodies[i],
+                (pos[i, 0], pos[i, 2]),
+                fontsize=6,
+                rotation=60,
+                xytext=(3, 6),
+                textcoords="offset points",
+            )
+    axes[0].axhline(0.0, color="k", lw=0.8)
+    axes[0].set_ylim(-0.2, top + 1.2)
+    axes[0].set_ylabel("height above rail (m)")
+    axes[1].set_ylabel("lateral, left + (m)")
+    axes[1].set_xlabel("forward of the car centre (m)")
+    handles = [
+        plt.Line2D([], [], color=c, marker=mk, ls="none", mfc="none", label=kind)
+        for kind, (mk, c) in BODY_STYLE.items()
+        if kind in lay.body_kinds
+    ] + [
+        plt.Line2D([], [], color=c, lw=1.0, label=ty)
+        for ty, c in ELEMENT_COLOR.items()
+        if ty in lay.element_types
+    ]
+    axes[0].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    axes[0].set_title(
+        f"{car.name}: {len(lay.bodies)} bodies, {car.dof} DOF, {len(lay.elements)} elements"
+        + (f", {car.drives} drives" if car.drives else "")
+    )
     return _save(fig, path)
 
 

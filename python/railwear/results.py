@@ -111,7 +111,7 @@ def write(result: CycleResult, path: str | Path) -> Path:
         f.configuration = json.dumps(asdict(cfg))
         # Every number of each car's preset as run (defaults and the cycle's overrides).
         f.car_parameters = json.dumps(
-            {c: vehicle.Car.preset(c, cfg.car_parameters.get(c)).parameters() for c in cars}
+            {c: vehicle.Car.load(c, cfg.car_parameters.get(c)).parameters() for c in cars}
         )
         f.stopped = result.status
         f.createDimension("step", n_step)

@@ -11,7 +11,7 @@ A sweep is written in TOML (read with the standard library's :mod:`tomllib`)::
     preset = "quick"                # "quick" or "paper" (the default)
     cars = ["motor", "unpowered"]
     total_distance = 4500e3
-    motor.primary_ky = 6.0e6        # a car parameter (vehicle.car_parameters()) ...
+    motor.primary_ky = 6.0e6        # a car parameter (Car.preset("motor").parameter_table()) ...
     car.yaw_damper_c1 = 2.0e6       # ... of one car, or of every car in `cars`
     wheel_profile = "S1002"         # a built-in profile (LMA by default) or a profile file
 
@@ -116,8 +116,25 @@ _HINTS = typing.get_type_hints(CycleConfig)
 _FIELDS = tuple(f.name for f in dataclasses.fields(CycleConfig))
 
 
+@functools.cache
+def _preset_parameters() -> dict[str, tuple[str, ...]]:
+    """Return the parameter names of each built-in car's file."""
+    return {c: tuple(vehicle.Car.preset(c).parameters()) for c in vehicle.PRESETS}
+
+
 def _car_parameter_names() -> tuple[str, ...]:
-    return tuple(p.name for p in vehicle.car_parameters())
+    """Every parameter name of the built-in cars (each once, in file order)."""
+    return tuple(dict.fromkeys(n for names in _preset_parameters().values() for n in names))
+
+
+def _cars_with(name: str, cars: Sequence[str]) -> tuple[str, ...]:
+    """Return the cars among ``cars`` that have the parameter ``name``.
+
+    Built-in cars are looked up in their files; cars from other files are assumed to
+    have it (their run checks).
+    """
+    table = _preset_parameters()
+    return tuple(c for c in cars if c not in table or name in table[c])
 
 
 @dataclass(frozen=True)
@@ -151,7 +168,9 @@ class Parameter:
     def cars(self, run_cars: Sequence[str]) -> tuple[str, ...]:
         """Return the cars a car parameter applies to in a run with ``run_cars``."""
         if self.car == "car":
-            return tuple(run_cars)
+            # Every car of the run whose file has the parameter (a motor car's drive
+            # parameters do not apply to an unpowered car).
+            return _cars_with(self.name, run_cars)
         return (self.car,) if self.car else ()
 
 
@@ -545,7 +564,7 @@ def _classify(path: str, parts: Sequence[str], where: str) -> Parameter:
             raise _fail(
                 path,
                 f"unknown parameter{hint}; the car parameters are listed by "
-                "railwear.vehicle.car_parameters()",
+                "railwear.vehicle.Car.preset(name).parameter_table()",
             )
         return Parameter(".".join(parts), "car", name, car)
     if len(parts) == 1:
@@ -704,7 +723,7 @@ def _parse_base(
             origins[p.name] = path
         else:
             v = float(_convert(path, float, value))  # type: ignore[arg-type]
-            _check_car_value(path, p.name, v)
+            _check_car_value(path, p.name, v, p.car)
             cars.setdefault(p.car or "car", {})[p.name] = v
             origins[p.key] = path
     config = replace(config, **fields)  # type: ignore[arg-type]
@@ -740,9 +759,16 @@ def _validate(config: CycleConfig, origin: Callable[[str | None], str]) -> None:
         raise _fail(origin(exc.argument), str(exc)) from exc
 
 
-def _check_car_value(path: str, name: str, value: float) -> None:
+def _check_car_value(path: str, name: str, value: float, car: str = "car") -> None:
+    """Check ``value`` of the car parameter ``name`` in the built-in car ``car``.
+
+    For ``"car"``, in every built-in car that has it.
+    """
+    cars = _cars_with(name, vehicle.PRESETS) if car == "car" else (car,)
     try:
-        vehicle.car_parameters({name: value})
+        for c in cars:
+            if c in vehicle.PRESETS:
+                vehicle.Car.preset(c, {name: value})
     except InvalidArgumentError as exc:
         raise _fail(path, str(exc)) from exc
 
@@ -797,7 +823,7 @@ def _parse_vary(
             item = f"{path}[{i}]"
             if p.kind == "car":
                 fv = float(_convert(item, float, v))  # type: ignore[arg-type]
-                _check_car_value(item, p.name, fv)
+                _check_car_value(item, p.name, fv, p.car)
                 if p.car in ("motor", "unpowered") and p.car not in base.cars:
                     raise _fail(path, f"the {p.car} car is not in base.cars {list(base.cars)}")
                 values.append(fv)
@@ -889,7 +915,8 @@ def _parse_monte_carlo(table: Mapping[str, Any], base: CycleConfig) -> MonteCarl
                 raise _fail(path, f"sample {k} is not finite ({v}){fix}")
             if p.kind == "car":
                 try:
-                    vehicle.car_parameters({p.name: float(v)})
+                    for car in _cars_with(p.name, vehicle.PRESETS):
+                        vehicle.Car.preset(car, {p.name: float(v)})
                 except InvalidArgumentError as exc:
                     raise _fail(path, f"sample {k} = {v:g} is out of range ({exc}){fix}") from exc
             else:

@@ -16,9 +16,12 @@ there is none).
 from __future__ import annotations
 
 import math
+import os
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -27,7 +30,7 @@ from scipy.interpolate import CubicSpline
 
 from railwear import _core, geometry, profiles
 from railwear._args import scalar
-from railwear.errors import InvalidArgumentError, SimulationError
+from railwear.errors import CarFileError, InvalidArgumentError, SimulationError
 from railwear.materials import DRY_FRICTION
 from railwear.profiles import Profile
 from railwear.track import Irregularities, TrackCase
@@ -37,10 +40,11 @@ __all__ = [
     "DRIVEN_DT",
     "DEFAULT_OUTPUT_RATE",
     "FRICTION",
+    "PRESETS",
     "Car",
+    "CarLayout",
     "CarParameter",
     "VehicleResult",
-    "car_parameters",
     "simulate",
 ]
 
@@ -75,8 +79,9 @@ TABLE_Y_MAX = 0.014
 TABLE_DY = 5e-5
 #: Track sampling step for curvature and cant, m.
 TRACK_DS = 0.5
-#: Half the car's wheel span, m (the front wheelset sits 10 m ahead of the car centre).
-CAR_HALF_LENGTH = 11.0
+#: The irregularities fade in from this far ahead of the leading wheelset, m (so a run
+#: starts on a perfect track, where the initial state is in equilibrium).
+IRREGULARITY_LEAD = 1.0
 #: Distance over which irregularities fade in from the start of a run, m (assumption:
 #: long against the 1 m shortest wavelength, short against a track case).
 IRREGULARITY_FADE = 30.0
@@ -86,69 +91,245 @@ IRREGULARITY_DS = 0.05
 QUOTIENT_LIMIT = 0.8
 
 
+#: The built-in cars, shipped as car files (``railwear/cars/<name>.toml``).
+PRESETS = ("unpowered", "motor")
+
+
+def _preset_text(name: str) -> tuple[str, str]:
+    """Return the text and path of the preset car file ``name``."""
+    if name not in PRESETS:
+        raise InvalidArgumentError(
+            f"unknown car {name!r}: the presets are {', '.join(map(repr, PRESETS))}, "
+            "or give a car file's path",
+            argument="car",
+        )
+    path = resources.files("railwear") / "cars" / f"{name}.toml"
+    return path.read_text(encoding="utf-8"), str(path)
+
+
+class CarParameter(NamedTuple):
+    """One named number of a car file."""
+
+    name: str
+    value: float
+    unit: str
+    range: str
+    source: str
+
+
+class CarLayout(NamedTuple):
+    """Where a car's bodies and elements sit, for sketches.
+
+    In m: x forward of the car centre, y left, z above the rail tops.
+
+    ``body_positions`` has shape (bodies, 3), ``element_ends`` (elements, 2, 3);
+    ``element_bodies`` are the indices of the two bodies each element connects.
+    """
+
+    bodies: tuple[str, ...]
+    body_kinds: tuple[str, ...]
+    body_positions: FloatArray
+    body_masses: tuple[float, ...]
+    elements: tuple[str, ...]
+    element_types: tuple[str, ...]
+    element_bodies: tuple[tuple[int, int], ...]
+    element_ends: FloatArray
+
+
+def _overrides(parameters: Mapping[str, float] | None) -> tuple[tuple[str, float], ...]:
+    if parameters is not None and not isinstance(parameters, Mapping):
+        raise InvalidArgumentError(
+            "car parameters must be a {name: value} mapping", argument="parameters"
+        )
+    out = []
+    for k, v in (parameters or {}).items():
+        try:
+            out.append((str(k), float(v)))
+        except (TypeError, ValueError):
+            raise InvalidArgumentError(
+                f"car parameter `{k}` must be a number, not {v!r}", argument="parameters"
+            ) from None
+    return tuple(sorted(out))
+
+
 @dataclass(frozen=True)
 class Car:
-    """A preset car model (read-only description; the model itself lives in Rust).
+    """A car model: its car file, the parameters changed, and a summary of what it built.
+
+    The model itself is built and run in Rust from the file's text. A car file (TOML)
+    lists named parameters (value, unit, source), the bodies (rigid, wheelset, axle box,
+    spin), the force elements (springs, dampers with series stiffness and blow-off, bump
+    stops) and, for a motor car, the traction and its drives; the README's "Your own car
+    and line" describes the format.
 
     Attributes
     ----------
-    kind
-        ``"unpowered"`` or ``"motor"``.
+    label
+        Short name, the key of the car in results: the preset's name or the file's stem.
     name
-        Description.
+        The car type's name from the file.
+    source
+        The file read (for a preset, the file shipped with the package).
     dof
         Degrees of freedom.
-    bodies, elements
-        Names of the bodies and force elements.
+    bodies, body_kinds
+        Names of the bodies, and their kinds (``"rigid"``, ``"wheelset"``,
+        ``"axle_box"``, ``"spin"``).
+    elements
+        Names of the force elements.
     static_wheel_load
         Weight per wheel, N.
     wheel_radius
         Nominal rolling radius, m.
+    wheelset_positions
+        Longitudinal positions of the wheelsets, front first, m from the car centre.
     drives
-        Number of motored axles with their drives (0 for the unpowered car).
+        Number of motored axles with their drives (0 for an unpowered car).
     overrides
-        The preset parameters changed from their defaults, ``(name, value)`` pairs.
+        The file's parameters changed, ``(name, value)`` pairs (SI units).
+    text
+        The car file's text.
 
     """
 
-    kind: str
+    label: str
     name: str
+    source: str
     dof: int
     bodies: tuple[str, ...]
+    body_kinds: tuple[str, ...]
     elements: tuple[str, ...]
     static_wheel_load: float
     wheel_radius: float
+    wheelset_positions: tuple[float, ...]
     drives: int = 0
     overrides: tuple[tuple[str, float], ...] = ()
+    text: str = field(default="", repr=False)
+
+    @classmethod
+    def from_text(
+        cls,
+        text: str,
+        *,
+        label: str,
+        source: str = "<text>",
+        parameters: Mapping[str, float] | None = None,
+    ) -> Car:
+        """Return the car of a car file's ``text`` (``source`` names it in errors).
+
+        Raises
+        ------
+        CarFileError
+            The file is invalid; the message names the file, the entry and the field.
+        InvalidArgumentError
+            ``parameters`` is not a mapping of numbers.
+
+        """
+        overrides = _overrides(parameters)
+        d = _core.car_build(str(text), str(source), dict(overrides))
+        kinds = tuple(d["body_kinds"])
+        positions = np.asarray(d["body_positions"])
+        return cls(
+            label=str(label),
+            name=d["name"],
+            source=str(source),
+            dof=int(d["dof"]),
+            bodies=tuple(d["bodies"]),
+            body_kinds=kinds,
+            elements=tuple(d["elements"]),
+            static_wheel_load=float(d["static_wheel_load"]),
+            wheel_radius=float(d["wheel_radius"]),
+            wheelset_positions=tuple(
+                float(positions[i, 0]) for i, k in enumerate(kinds) if k == "wheelset"
+            ),
+            drives=int(d["drives"]),
+            overrides=overrides,
+            text=str(text),
+        )
 
     @classmethod
     def preset(cls, kind: str, parameters: Mapping[str, float] | None = None) -> Car:
-        """Return the preset car ``kind``, with some of its parameters changed.
+        """Return the built-in car ``kind``, with some of its parameters changed.
 
         ``"unpowered"``: the CRH380A-type trailer car, 15 bodies, 50 DOF; ``"motor"``: the
         motor car, 31 bodies, 86 DOF (traction motor housing, rotor, pinion and gearbox
-        housing per axle). Every number of the presets, with its unit and source, is in
-        :func:`car_parameters`; ``parameters`` overrides any of them by name.
+        housing per axle). Both are car files shipped with the package; every number of
+        them, with its unit and source, is in :meth:`parameter_table`, and
+        ``parameters`` overrides any of them by name (SI units).
 
         Raises
         ------
         InvalidArgumentError
-            An unknown car or parameter name, or a value out of its range (named).
+            An unknown car; :class:`~railwear.errors.CarFileError` for an unknown
+            parameter or a value out of its range (named).
 
         """
-        overrides = tuple(sorted((str(k), float(v)) for k, v in (parameters or {}).items()))
-        d = _core.car_info(kind, dict(overrides))
-        return cls(
-            kind=kind,
-            name=d["name"],
-            dof=int(d["dof"]),
-            bodies=tuple(d["bodies"]),
-            elements=tuple(d["elements"]),
-            static_wheel_load=float(d["static_wheel_load"]),
-            wheel_radius=float(d["wheel_radius"]),
-            drives=int(d["drives"]),
-            overrides=overrides,
+        text, path = _preset_text(kind)
+        return cls.from_text(text, label=kind, source=path, parameters=parameters)
+
+    @classmethod
+    def from_file(
+        cls,
+        path: str | os.PathLike[str],
+        parameters: Mapping[str, float] | None = None,
+        *,
+        label: str | None = None,
+    ) -> Car:
+        """Return the car of the car file ``path`` (TOML).
+
+        ``parameters`` override some of its parameters; its label is the file's stem
+        unless given.
+
+        Raises
+        ------
+        CarFileError
+            The file cannot be read or is invalid (naming the file, entry and field).
+
+        """
+        p = Path(path)
+        try:
+            text = p.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise CarFileError(
+                f"{p}: cannot read the car file: {exc}", file=str(p), entry="document"
+            ) from None
+        return cls.from_text(
+            text, label=p.stem if label is None else label, source=str(p), parameters=parameters
         )
+
+    @classmethod
+    def load(
+        cls, car: str | os.PathLike[str] | Car, parameters: Mapping[str, float] | None = None
+    ) -> Car:
+        """Return a preset by name, the car of a file path (``.toml``), or ``car`` itself.
+
+        ``parameters`` apply on top of the car's own overrides.
+        """
+        if isinstance(car, Car):
+            return car.with_parameters(parameters) if parameters else car
+        if isinstance(car, str) and car in PRESETS:
+            return cls.preset(car, parameters)
+        if isinstance(car, os.PathLike) or str(car).endswith(".toml"):
+            return cls.from_file(car, parameters)
+        return cls.preset(str(car), parameters)  # refuses the name, listing the presets
+
+    def with_parameters(self, parameters: Mapping[str, float] | None) -> Car:
+        """Return this car with ``parameters`` changed as well."""
+        merged = dict(self.overrides)
+        merged.update(dict(_overrides(parameters)))
+        return Car.from_text(self.text, label=self.label, source=self.source, parameters=merged)
+
+    def to_file(self, path: str | os.PathLike[str]) -> Path:
+        """Write this car as a car file to ``path`` and return the path.
+
+        Its overrides are written into the parameters; :meth:`from_file` of the file
+        gives the same car.
+        """
+        p = Path(path)
+        p.write_text(
+            _core.car_render(self.text, self.source, dict(self.overrides)), encoding="utf-8"
+        )
+        return p
 
     @property
     def time_step(self) -> float:
@@ -158,37 +339,40 @@ class Car:
         """
         return DRIVEN_DT if self.drives else DEFAULT_DT
 
+    @property
+    def lead(self) -> float:
+        """Return how far ahead of the car centre the car meets the track, m.
+
+        The leading wheelset's position plus :data:`IRREGULARITY_LEAD`.
+        """
+        return self.wheelset_positions[0] + IRREGULARITY_LEAD
+
+    def parameter_table(self) -> list[CarParameter]:
+        """Return every parameter of the car file with its value, unit, range and source.
+
+        Values with the overrides applied, in SI units; ranges ``"positive"``,
+        ``"non-negative"`` or ``"any"``.
+        """
+        d = _core.car_build(self.text, self.source, dict(self.overrides))
+        return [CarParameter(*row) for row in d["parameters"]]
+
     def parameters(self) -> dict[str, float]:
-        """Return every preset parameter of this car by name (SI units)."""
-        return {row.name: row.value for row in car_parameters(dict(self.overrides))}
+        """Return every parameter of this car by name (SI units)."""
+        return {row.name: row.value for row in self.parameter_table()}
 
-
-class CarParameter(NamedTuple):
-    """One number of the car presets."""
-
-    name: str
-    value: float
-    unit: str
-    positive: bool
-    source: str
-
-
-def car_parameters(parameters: Mapping[str, float] | None = None) -> list[CarParameter]:
-    """Return the car presets' parameters: name, value, unit, range and source.
-
-    Parameters
-    ----------
-    parameters
-        Overrides by name, as for :meth:`Car.preset`.
-
-    Returns
-    -------
-    list of CarParameter
-        In the preset's order; ``positive`` says the value must be > 0 (else >= 0).
-
-    """
-    rows = _core.car_parameters({str(k): v for k, v in (parameters or {}).items()})
-    return [CarParameter(*row) for row in rows]
+    def layout(self) -> CarLayout:
+        """Return where the bodies and element ends sit (for sketches)."""
+        d = _core.car_build(self.text, self.source, dict(self.overrides))
+        return CarLayout(
+            bodies=tuple(d["bodies"]),
+            body_kinds=tuple(d["body_kinds"]),
+            body_positions=np.asarray(d["body_positions"]),
+            body_masses=tuple(float(m) for m in d["body_masses"]),
+            elements=tuple(d["elements"]),
+            element_types=tuple(d["element_types"]),
+            element_bodies=tuple((int(a), int(b)) for a, b in d["element_bodies"]),
+            element_ends=np.asarray(d["element_ends"]),
+        )
 
 
 @dataclass(frozen=True)
@@ -217,9 +401,10 @@ class VehicleResult:
         axes, N: the lateral and vertical forces Y and Q of the derailment quotient.
     coordinates
         Generalised positions of all bodies (shape (n, dof)).
-    bodies
-        Body names, in the order of the coordinates (6 per rigid body and wheelset:
-        x, y, z, roll, pitch, yaw; 1 per axle box, rotor, pinion and gearbox housing).
+    bodies, body_kinds
+        Body names and kinds (:attr:`Car.body_kinds`), in the order of the coordinates
+        (6 per rigid body and wheelset: x, y, z, roll, pitch, yaw; 1 per axle box and
+        spin body: rotor, pinion, gearbox housing).
     mesh_force, dte, stress_nominal, stress_hertz, contact_state, motor_torque, coupling_torque
         Per sample and drive (shape (n, drives); 0 drives on the unpowered car): gear mesh
         force (N), dynamic transmission error (m, Eq. 3), ISO 6336-2 nominal and Hertzian
@@ -255,6 +440,7 @@ class VehicleResult:
     track_fz: FloatArray
     coordinates: FloatArray
     bodies: tuple[str, ...]
+    body_kinds: tuple[str, ...]
     mesh_force: FloatArray
     dte: FloatArray
     stress_nominal: FloatArray
@@ -267,15 +453,11 @@ class VehicleResult:
     def wheelset_lateral(self) -> FloatArray:
         """Lateral displacement of each wheelset, m (shape (n, wheelsets))."""
         start, idx = 0, []
-        for name in self.bodies:
-            if name.startswith("wheelset"):
+        for kind in self.body_kinds:
+            if kind == "wheelset":
                 idx.append(start + 1)
-            start += 1 if _one_dof(name) else 6
+            start += 1 if kind in ("axle_box", "spin") else 6
         return self.coordinates[:, idx]
-
-
-def _one_dof(body: str) -> bool:
-    return body.startswith(("axle box", "motor rotor", "pinion", "gearbox housing"))
 
 
 def _profiles(wheel: Profile | None, rail: Profile | None) -> tuple[Profile, Profile]:
@@ -318,7 +500,7 @@ def simulate(
     Parameters
     ----------
     car
-        The car (:meth:`Car.preset`).
+        The car (:meth:`Car.preset`, :meth:`Car.from_file`).
     track_case
         Design geometry; a tangent when None.
     wheel_profile, rail_profile
@@ -402,7 +584,7 @@ def simulate(
         irr = [np.zeros(2)] * 4
     else:
         # Sampled over the run on the irregularities' own step, faded in over
-        # IRREGULARITY_FADE metres from CAR_HALF_LENGTH ahead of the car's starting centre
+        # IRREGULARITY_FADE metres from the car's lead ahead of its starting centre
         # (just past its leading wheelset: the run starts on a perfect track, where the
         # initial state is in equilibrium).
         # Resampled by cubic splines through the series' own points onto a fine grid: the
@@ -413,7 +595,7 @@ def simulate(
         coarse = irregularities.at(own)
         s_irr = np.arange(s_grid[0], s_grid[-1] + IRREGULARITY_DS, IRREGULARITY_DS)
         irr_s0, irr_ds = float(s_irr[0]), IRREGULARITY_DS
-        u = np.clip((s_irr - (s0 + CAR_HALF_LENGTH)) / IRREGULARITY_FADE, 0.0, 1.0)
+        u = np.clip((s_irr - (s0 + car.lead)) / IRREGULARITY_FADE, 0.0, 1.0)
         fade = u * u * (3.0 - 2.0 * u)
         irr = [
             CubicSpline(own, getattr(coarse, name))(s_irr) * fade
@@ -438,7 +620,8 @@ def simulate(
         output_every = max(1, round(1.0 / (rate * step)))
         substeps = 1 if h is None else max(1, round(step / h))
         return _core.car_simulate(
-            car.kind,
+            car.text,
+            car.source,
             dict(car.overrides),
             _c(w.y),
             _c(w.z),
@@ -477,7 +660,7 @@ def simulate(
         # The default step is near the stability limit of the stiffest mode for some
         # parameters or worn profiles: once more at half the step, said aloud.
         warnings.warn(
-            f"{car.kind} car at the default step {step:.3g} s: {exc}; running again at "
+            f"{car.label} car at the default step {step:.3g} s: {exc}; running again at "
             f"{step / 2:.3g} s",
             RuntimeWarning,
             stacklevel=2,
@@ -485,12 +668,12 @@ def simulate(
         step /= 2
         d = run(step)
     contacts = d["contacts"]
-    fields = _core.car_info(car.kind, dict(car.overrides))["contact_fields"]
-    per = {name: np.ascontiguousarray(contacts[..., k]) for k, name in enumerate(fields)}
-    info = _core.car_info(car.kind, dict(car.overrides))
+    per = {
+        name: np.ascontiguousarray(contacts[..., k]) for k, name in enumerate(_core.CONTACT_FIELDS)
+    }
     gear = d["gear"]
     per.update(
-        {name: np.ascontiguousarray(gear[..., k]) for k, name in enumerate(info["gear_fields"])}
+        {name: np.ascontiguousarray(gear[..., k]) for k, name in enumerate(_core.GEAR_FIELDS)}
     )
     return VehicleResult(
         time=d["time"],
@@ -499,6 +682,7 @@ def simulate(
         time_step=step,
         coordinates=d["coordinates"],
         bodies=car.bodies,
+        body_kinds=car.body_kinds,
         gear_statistics=dict(d["gear_statistics"]),
         **per,
     )

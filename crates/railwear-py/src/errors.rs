@@ -5,6 +5,7 @@ use pyo3::types::PyDict;
 use pyo3::BoundObject;
 use railwear_contact::ContactError;
 use railwear_gear::GearError;
+use railwear_vehicle::car_file::CarFileError;
 use railwear_vehicle::VehicleError;
 
 /// Keyword attributes attached to a raised exception.
@@ -92,12 +93,6 @@ pub fn vehicle_error(py: Python<'_>, err: VehicleError) -> PyErr {
             message,
             vec![("argument", attr(py, name)), ("value", attr(py, value))],
         ),
-        VehicleError::UnknownParameter(name) => raise(
-            py,
-            "InvalidArgumentError",
-            message,
-            vec![("argument", attr(py, name))],
-        ),
         VehicleError::DimensionMismatch { name, .. } => raise(
             py,
             "InvalidArgumentError",
@@ -116,4 +111,19 @@ pub fn vehicle_error(py: Python<'_>, err: VehicleError) -> PyErr {
             raise(py, "SimulationError", message, vec![("time", attr(py, t))])
         }
     }
+}
+
+/// Convert a car-file error: `CarFileError` with the file, entry and field attached.
+pub fn car_file_error(py: Python<'_>, err: CarFileError) -> PyErr {
+    let message = err.to_string();
+    raise(
+        py,
+        "CarFileError",
+        message,
+        vec![
+            ("file", attr(py, err.file)),
+            ("entry", attr(py, err.entry)),
+            ("field", attr(py, err.field)),
+        ],
+    )
 }

@@ -2,7 +2,7 @@
 //! flat dict (the gear as its spec dict); results come back as a dict of numpy arrays.
 
 use crate::convert::{dict_item, slice};
-use crate::errors::{gear_error, vehicle_error};
+use crate::errors::{car_file_error, gear_error, vehicle_error};
 use crate::gear::{pair, spec_dict};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -10,11 +10,11 @@ use pyo3::types::PyDict;
 use railwear_contact::hertz::{STEEL_POISSON, STEEL_YOUNG};
 use railwear_contact::Mounting;
 use railwear_gear::{Coupling, SpeedController, TractionMotor};
-use railwear_vehicle::car::{CarModel, CarSpec, Element};
+use railwear_vehicle::car::{BodyKind, CarModel, Element, Point};
+use railwear_vehicle::car_file::{point_position, BuiltCar, CarFile, Range};
 use railwear_vehicle::drivetrain::{
     simulate_drivetrain, Drivetrain, DrivetrainHistory, DrivetrainParams, MotorDrive,
 };
-use railwear_vehicle::preset::{self, CarParameters};
 use railwear_vehicle::run::{
     run_car, CarHistory, Integration, SafetyLimits, CONTACT_FIELDS, GEAR_FIELDS, GEAR_STATISTICS,
 };
@@ -193,10 +193,10 @@ fn drivetrain_simulate<'py>(
     Ok(out)
 }
 
-/// The preset's parameters with the overrides of `parameters` (name -> value) applied.
-fn car_parameters_from(parameters: &Bound<'_, PyDict>) -> PyResult<CarParameters> {
+/// Parameter overrides (name -> SI value) from a dict.
+fn overrides_from(parameters: &Bound<'_, PyDict>) -> PyResult<Vec<(String, f64)>> {
     let py = parameters.py();
-    let mut p = CarParameters::default();
+    let mut out = Vec::new();
     for (key, value) in parameters.iter() {
         let name: String = key.extract().map_err(|_| {
             crate::errors::argument_error(
@@ -212,100 +212,142 @@ fn car_parameters_from(parameters: &Bound<'_, PyDict>) -> PyResult<CarParameters
                 format!("parameter `{name}` must be a number"),
             )
         })?;
-        p.set(&name, v).map_err(|e| vehicle_error(py, e))?;
+        out.push((name, v));
     }
-    Ok(p)
+    Ok(out)
 }
 
-/// The preset car `car` built with `parameters` overriding its defaults.
-fn car_spec(car: &str, parameters: &Bound<'_, PyDict>) -> PyResult<CarSpec> {
+/// The car of the car file `text` (named `file` in errors) with `parameters` overriding
+/// its parameters.
+fn built_car(text: &str, file: &str, parameters: &Bound<'_, PyDict>) -> PyResult<BuiltCar> {
     let py = parameters.py();
-    let p = car_parameters_from(parameters)?;
-    match car {
-        "unpowered" => Ok(preset::unpowered_with(&p)),
-        "motor" => Ok(preset::motor_with(&p)),
-        other => Err(crate::errors::argument_error(
-            py,
-            "car",
-            format!("unknown car `{other}`: the presets are \"unpowered\" and \"motor\""),
-        )),
+    let overrides = overrides_from(parameters)?;
+    CarFile::parse(text, file)
+        .and_then(|f| f.build(&overrides))
+        .map_err(|e| car_file_error(py, e))
+}
+
+fn element_name(e: &Element) -> (&str, &'static str, &Point, &Point) {
+    match e {
+        Element::Bushing { name, a, b, .. } => (name, "spring", a, b),
+        Element::SeriesDamper { name, a, b, .. } => (name, "damper", a, b),
+        Element::BumpStop { name, a, b, .. } => (name, "bump_stop", a, b),
     }
 }
 
-/// One preset parameter: name, value, unit, strictly positive, source.
-type ParameterRow = (&'static str, f64, &'static str, bool, &'static str);
-
-/// Every preset parameter: (name, value with `parameters` applied, unit, strictly
-/// positive, source).
+/// A car file read and built: its summary (name, DOF, bodies with kinds and nominal
+/// positions, elements with types and end points, wheel load, drives, parameters).
 #[pyfunction]
-fn car_parameters(parameters: &Bound<'_, PyDict>) -> PyResult<Vec<ParameterRow>> {
-    let p = car_parameters_from(parameters)?;
-    Ok(CarParameters::TABLE
-        .iter()
-        .map(|&(name, unit, positive, source)| {
-            (
-                name,
-                p.get(name).unwrap_or(f64::NAN),
-                unit,
-                positive,
-                source,
-            )
-        })
-        .collect())
-}
-
-/// Degrees of freedom, body names and static wheel load of a preset car.
-#[pyfunction]
-fn car_info<'py>(
+fn car_build<'py>(
     py: Python<'py>,
-    car: &str,
+    text: &str,
+    file: &str,
     parameters: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let spec = car_spec(car, parameters)?;
+    let overrides = overrides_from(parameters)?;
+    let parsed = CarFile::parse(text, file).map_err(|e| car_file_error(py, e))?;
+    let car = parsed
+        .build(&overrides)
+        .map_err(|e| car_file_error(py, e))?;
+    let spec = &car.spec;
     let d = PyDict::new(py);
     d.set_item("name", spec.name.clone())?;
+    d.set_item("description", parsed.description.clone())?;
     d.set_item("dof", spec.dof())?;
+    let mut names = Vec::new();
+    let mut kinds = Vec::new();
+    let mut positions = Vec::new();
+    for b in &spec.bodies {
+        names.push(b.name.clone());
+        let (kind, y, x) = match b.kind {
+            BodyKind::Rigid => ("rigid", 0.0, b.longitudinal),
+            BodyKind::Wheelset => ("wheelset", 0.0, b.longitudinal),
+            BodyKind::AxleBox { wheelset, lateral } => {
+                ("axle_box", lateral, spec.bodies[wheelset].longitudinal)
+            }
+            BodyKind::Spin { .. } => ("spin", 0.0, b.longitudinal),
+        };
+        kinds.push(kind);
+        positions.extend([x, y, b.height]);
+    }
+    d.set_item("bodies", names)?;
+    d.set_item("body_kinds", kinds)?;
     d.set_item(
-        "bodies",
-        spec.bodies
-            .iter()
-            .map(|b| b.name.clone())
-            .collect::<Vec<_>>(),
+        "body_positions",
+        PyArray1::from_vec(py, positions).reshape([spec.bodies.len(), 3])?,
     )?;
     d.set_item(
-        "elements",
-        spec.elements
-            .iter()
-            .map(|e| match e {
-                Element::Bushing { name, .. }
-                | Element::SeriesDamper { name, .. }
-                | Element::BumpStop { name, .. } => name.clone(),
-            })
-            .collect::<Vec<_>>(),
+        "body_masses",
+        spec.bodies.iter().map(|b| b.mass).collect::<Vec<_>>(),
     )?;
-    d.set_item("static_wheel_load", preset::static_wheel_load(&spec))?;
+    let mut el_names = Vec::new();
+    let mut el_types = Vec::new();
+    let mut ends = Vec::new();
+    let mut connects = Vec::new();
+    for e in &spec.elements {
+        let (name, ty, a, b) = element_name(e);
+        el_names.push(name.to_string());
+        el_types.push(ty);
+        connects.push((a.body, b.body));
+        ends.extend(point_position(spec, a));
+        ends.extend(point_position(spec, b));
+    }
+    d.set_item("elements", el_names)?;
+    d.set_item("element_bodies", connects)?;
+    d.set_item("element_types", el_types)?;
+    d.set_item(
+        "element_ends",
+        PyArray1::from_vec(py, ends).reshape([spec.elements.len(), 2, 3])?,
+    )?;
+    d.set_item("static_wheel_load", spec.static_wheel_load())?;
     d.set_item("wheel_radius", spec.wheel_radius)?;
     d.set_item(
         "drives",
         spec.traction.as_ref().map_or(0, |t| t.drives.len()),
     )?;
-    d.set_item("contact_fields", CONTACT_FIELDS.to_vec())?;
-    d.set_item("gear_fields", GEAR_FIELDS.to_vec())?;
-    d.set_item(
-        "drives",
-        spec.traction.as_ref().map_or(0, |t| t.drives.len()),
-    )?;
+    d.set_item("coupler", spec.coupler.is_some())?;
+    let rows: Vec<(String, f64, String, &'static str, String)> = car
+        .parameters
+        .iter()
+        .map(|p| {
+            let range = match p.range {
+                Range::Any => "any",
+                Range::Positive => "positive",
+                Range::NonNegative => "non-negative",
+            };
+            (
+                p.name.clone(),
+                p.value,
+                p.unit.clone(),
+                range,
+                p.source.clone(),
+            )
+        })
+        .collect();
+    d.set_item("parameters", rows)?;
     Ok(d)
 }
 
-/// Runs a preset car on a track; returns a dict of arrays (contacts shaped
-/// (samples, wheels, 2, fields), coordinates (samples, dof)).
+/// The car file `text` written back as TOML with `parameters` overriding its
+/// parameters (in their units).
 #[pyfunction]
-#[pyo3(signature = (car, parameters, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral, drive_substeps, integrator, rtol, atol))]
+fn car_render(text: &str, file: &str, parameters: &Bound<'_, PyDict>) -> PyResult<String> {
+    let py = parameters.py();
+    let overrides = overrides_from(parameters)?;
+    CarFile::parse(text, file)
+        .and_then(|f| f.render(&overrides))
+        .map_err(|e| car_file_error(py, e))
+}
+
+/// Runs the car of the car file `text` on a track; returns a dict of arrays (contacts
+/// shaped (samples, wheels, 2, fields), coordinates (samples, dof)).
+#[pyfunction]
+#[pyo3(signature = (text, file, parameters, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral, drive_substeps, integrator, rtol, atol))]
 #[allow(clippy::too_many_arguments)]
 fn car_simulate<'py>(
     py: Python<'py>,
-    car: &str,
+    text: &str,
+    file: &str,
     parameters: &Bound<'py, PyDict>,
     wheel_y: PyReadonlyArray1<'py, f64>,
     wheel_z: PyReadonlyArray1<'py, f64>,
@@ -334,7 +376,7 @@ fn car_simulate<'py>(
     rtol: f64,
     atol: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let spec = car_spec(car, parameters)?;
+    let spec = built_car(text, file, parameters)?.spec;
     let integration = match integrator {
         "rk4" => Integration::Rk4 { drive_substeps },
         "dopri5" => Integration::Adaptive(AdaptiveOptions {
@@ -376,7 +418,7 @@ fn car_simulate<'py>(
     for (k, a) in irregularity.iter().enumerate() {
         irr[k] = slice(py, names[k], a)?.to_vec();
     }
-    let wheel_load = preset::static_wheel_load(&spec);
+    let wheel_load = spec.static_wheel_load();
     let hist = py
         .detach(|| -> Result<(CarHistory, usize), VehicleError> {
             let table =
@@ -436,8 +478,10 @@ fn car_simulate<'py>(
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(car_info, m)?)?;
-    m.add_function(wrap_pyfunction!(car_parameters, m)?)?;
+    m.add("CONTACT_FIELDS", CONTACT_FIELDS.to_vec())?;
+    m.add("GEAR_FIELDS", GEAR_FIELDS.to_vec())?;
+    m.add_function(wrap_pyfunction!(car_build, m)?)?;
+    m.add_function(wrap_pyfunction!(car_render, m)?)?;
     m.add_function(wrap_pyfunction!(car_simulate, m)?)?;
     m.add_function(wrap_pyfunction!(drivetrain_preset_crh380a, m)?)?;
     m.add_function(wrap_pyfunction!(drivetrain_simulate, m)?)?;

@@ -64,7 +64,7 @@ fn model(motor: bool) -> Option<(CarModel, Vec<f64>)> {
     } else {
         preset::unpowered_crh380a()
     };
-    let load = preset::static_wheel_load(&spec);
+    let load = spec.static_wheel_load();
     let m = CarModel::new(spec, table, law, track, 300.0 / 3.6, 50.0).ok()?;
     let x = m.initial_state(load).ok()?;
     Some((m, x))

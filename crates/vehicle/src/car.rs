@@ -280,6 +280,18 @@ pub struct TrackFlexibility {
 }
 
 impl CarSpec {
+    /// Static load of each wheel (N): the car's weight over its wheels.
+    pub fn static_wheel_load(&self) -> f64 {
+        let mass: f64 = self.bodies.iter().map(|b| b.mass).sum();
+        let wheels = self
+            .bodies
+            .iter()
+            .filter(|b| b.kind == BodyKind::Wheelset)
+            .count()
+            * 2;
+        mass * GRAVITY / wheels as f64
+    }
+
     /// Degrees of freedom: 6 per rigid body and wheelset, 1 per axle box.
     pub fn dof(&self) -> usize {
         self.bodies

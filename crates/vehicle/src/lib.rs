@@ -15,11 +15,13 @@
 #![warn(missing_docs)]
 
 pub mod car;
+pub mod car_file;
 mod dopri;
 pub mod drivetrain;
 mod integrator;
 pub use integrator::{IntegrationStats, Integrator};
 pub mod preset;
+pub mod quantity;
 mod rk4;
 pub mod run;
 pub mod track;
@@ -75,9 +77,6 @@ pub enum VehicleError {
         /// Steps attempted.
         steps: usize,
     },
-    /// A car parameter name that the presets do not have.
-    #[error("unknown car parameter `{0}` (the presets' parameters are listed in their table)")]
-    UnknownParameter(String),
     /// An error reported by a model's right-hand side.
     #[error("model error at t = {t}: {message}")]
     Model {
