@@ -69,9 +69,6 @@ def test_paper_cases_match_table_1():
         assert c.tangent_length == pytest.approx(tangent)
     assert sum(c.length for c in cases) == pytest.approx(5000.0, rel=1e-12)
     assert sum(c.tangent_length + c.transition_length for c in cases) == pytest.approx(0.719 * 5000)
-    assert sum(c.weight for c in cases) == pytest.approx(1.0, rel=1e-12)
-    for c in cases:
-        assert c.weight == pytest.approx(c.length / 5000)
     assert [c.direction for c in cases] == [1, -1, 1, -1, 1, -1]
 
 
@@ -79,7 +76,6 @@ def test_paper_cases_match_table_1():
 def test_paper_cases_other_units(unit):
     cases = track.paper_cases(unit)
     assert sum(c.length for c in cases) == pytest.approx(unit, rel=1e-12)
-    assert sum(c.weight for c in cases) == pytest.approx(1.0)
     assert min(c.tangent_length for c in cases) >= 0
 
 
@@ -237,7 +233,7 @@ def test_shortened_keeps_transition_and_curve():
     assert short.transition_length == case.transition_length
     assert short.curve_length == pytest.approx(335 * 160 / 482.5)
     assert short.tangent_length == pytest.approx(147.5 * 160 / 482.5)
-    assert short.weight == case.weight and short.radius == case.radius
+    assert short.share == case.share and short.radius == case.radius
     assert short.sample([700.0]).kappa[0] == pytest.approx(case.curvature)
     assert case.shortened(case.length).length == pytest.approx(case.length)
     for bad in (500.0, 2000.0, -1.0, math.nan):
@@ -299,7 +295,6 @@ def test_speed_functions_refuse_bad_input(call, argument):
         ({"direction": 0}, "direction"),
         ({"direction": True}, "direction"),
         ({"share": 1.5}, "share"),
-        ({"weight": -0.1}, "weight"),
         ({"transition_length": 0.0, "curve_length": 0.0}, "curve_length"),
         ({"radius": "big"}, "radius"),
     ],

@@ -308,11 +308,8 @@ class TrackCase:
         +1 for a left curve, -1 for a right curve.
     share
         Share of the line of curves of this radius, fraction (paper Table 1; 0 where not
-        applicable).
-    weight
-        Share of the line this case stands for in the wear accumulation, fraction: the
-        line's wear per distance is the sum over cases of ``weight`` times the case's wear
-        per distance run (for :func:`paper_cases`, case length / unit length).
+        applicable): the weight of the case's transition and curve in the line's wear
+        rate (the cycle's ``_line_rate``).
 
     """
 
@@ -326,7 +323,6 @@ class TrackCase:
     exit_tangent_length: float = 0.0
     direction: int = 1
     share: float = 0.0
-    weight: float = 1.0
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -363,12 +359,11 @@ class TrackCase:
             )
         set_(self, "direction", int(d))
         set_(self, "share", _number("share", self.share, minimum=0.0, maximum=1.0))
-        set_(self, "weight", _number("weight", self.weight, minimum=0.0))
 
     # -- constructors -----------------------------------------------------------------
 
     @classmethod
-    def tangent(cls, length: float, *, name: str = "tangent", weight: float = 1.0) -> TrackCase:
+    def tangent(cls, length: float, *, name: str = "tangent") -> TrackCase:
         """Return a straight track case of ``length`` m.
 
         Parameters
@@ -377,8 +372,6 @@ class TrackCase:
             Length, m.
         name
             Label.
-        weight
-            Weight in the wear accumulation.
 
         Returns
         -------
@@ -386,7 +379,7 @@ class TrackCase:
 
         """
         length = _number("length", length, minimum=0.0, strict=True)
-        return cls(name, math.inf, 0.0, 0.0, 0.0, tangent_length=length, weight=weight)
+        return cls(name, math.inf, 0.0, 0.0, 0.0, tangent_length=length)
 
     def mirrored(self) -> TrackCase:
         """Return the same case curving the other way (``direction`` negated).
@@ -404,8 +397,8 @@ class TrackCase:
         The transitions keep their lengths (so curvature and cant gradients, which drive
         the transient curving, are unchanged); the remaining ``length - transitions`` is
         shared among the lead-in tangent, the circular curve and the exit tangent in
-        proportion to their present lengths. Radius, cant, direction, share and weight are
-        kept (weight is the share of the line the case stands for, not of the run).
+        proportion to their present lengths. Radius, cant, direction and share are kept
+        (the share is of the line the case stands for, not of the run).
 
         Parameters
         ----------
@@ -566,8 +559,7 @@ def paper_cases(unit_length: float = PAPER_UNIT_LENGTH) -> tuple[TrackCase, ...]
       ``(0.719 U - sum of transitions) / 6``, 147.5 m for U = 5 km;
     - no exit sections. The six cases together are exactly ``U`` long.
 
-    ``weight`` is each case's length over ``U`` (these sum to 1): the share of the line the
-    case stands for when its wear is accumulated; ``share`` is Table 1's radius share.
+    ``share`` is Table 1's radius share.
     Directions alternate, left (+1) first: three left and three right curves, so the two
     hands come equally often when the cases are visited in turn (for an equal share of
     the *line* per hand, run each case's :meth:`TrackCase.mirrored` on alternate visits).
@@ -608,7 +600,6 @@ def paper_cases(unit_length: float = PAPER_UNIT_LENGTH) -> tuple[TrackCase, ...]
                 tangent_length=tangent,
                 direction=1 if i % 2 == 0 else -1,
                 share=share,
-                weight=(tangent + transition + curve) / u,
             )
         )
     return tuple(cases)
