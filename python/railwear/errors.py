@@ -10,6 +10,7 @@ from __future__ import annotations
 __all__ = [
     "RailwearError",
     "InvalidArgumentError",
+    "InputFileError",
     "MissingDependencyError",
     "ProfileError",
     "SimulationError",
@@ -72,6 +73,45 @@ class SpecError(InvalidArgumentError):
     def __init__(self, message: str, *, field: str | None = None) -> None:
         super().__init__(message, argument=field)
         self.field = field
+
+
+class InputFileError(InvalidArgumentError):
+    """A data file (a line, a measured geometry or irregularity record) cannot be used.
+
+    Raised by the readers of :mod:`railwear.line` and :mod:`railwear.measured`. The
+    message starts with where the problem is: the file, then the row (CSV: the 1-based
+    line of the file, the header being row 1) and the column or key, e.g.
+    ``line.csv, row 4, column "cant [mm]": ...`` or ``line.toml, key curve[2].radius: ...``.
+
+    Parameters
+    ----------
+    message
+        What is wrong, starting with where.
+    path
+        The file.
+    row
+        1-based line of the file, where the problem is at a row (CSV).
+    column
+        The column as written in the header (CSV) or the key (TOML, e.g.
+        ``curve[2].radius``), where the problem is at one; also set as ``argument``.
+    value
+        The offending value, where it is a number.
+
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        path: str,
+        row: int | None = None,
+        column: str | None = None,
+        value: float | None = None,
+    ) -> None:
+        super().__init__(message, argument=column, value=value)
+        self.path = path
+        self.row = row
+        self.column = column
 
 
 class MissingDependencyError(RailwearError, ImportError):

@@ -20,13 +20,16 @@ if TYPE_CHECKING:
     from collections.abc import Mapping
 
     from railwear.cycle import CycleResult
+    from railwear.measured import SpectrumEstimate
     from railwear.sweep import SweepResult
+    from railwear.track import IrregularitySpectrum
 
 __all__ = [
     "contact_geometry",
     "creep_force_curves",
     "cycle_figures",
     "drivetrain_response",
+    "irregularity_spectra",
     "sweep_figures",
     "vehicle_runs",
 ]
@@ -528,6 +531,84 @@ def sweep_figures(result: SweepResult) -> list[Path]:
         plt.close(fig)
         paths.append(path)
     return paths
+
+
+def irregularity_spectra(
+    estimate: SpectrumEstimate,
+    spectra: Mapping[str, IrregularitySpectrum],
+    path: Path,
+    *,
+    title: str | None = None,
+) -> Path:
+    """Plot a record's estimated PSDs against built-in spectra, one panel per component.
+
+    Log-log PSD (mm^2/(rad/m), one-sided in angular wavenumber) against wavelength; the
+    wavelengths outside the estimate's valid band are shaded.
+
+    Parameters
+    ----------
+    estimate
+        From :func:`railwear.measured.estimate_spectra`.
+    spectra
+        Label -> spectrum to compare with (e.g. ``{"TB/T 3352": china_ballastless()}``).
+    path
+        PNG file to write.
+    title
+        Figure title (default: the estimate's source).
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    """
+    from railwear.track import COMPONENTS
+
+    names = {
+        "vertical": "longitudinal level",
+        "alignment": "alignment",
+        "cross_level": "cross level",
+        "gauge": "gauge",
+    }
+    w = estimate.wavenumber
+    lam = 2.0 * np.pi / w
+    lo, hi = estimate.wavelength_range
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), dpi=120, sharex=True)
+    valid = (lam >= lo) & (lam <= hi)
+    for ax, comp in zip(axes.ravel(), COMPONENTS, strict=True):
+        est = estimate.psd[comp] * 1e6
+        ax.loglog(lam, est, color="k", lw=0.8, label="record (Welch)")
+        shown = [est[valid]]
+        for j, (label, spectrum) in enumerate(spectra.items()):
+            ref = np.asarray(spectrum.psd(comp, w)) * 1e6
+            shown.append(ref[valid])
+            ax.loglog(
+                lam,
+                ref,
+                color=_case_color(j + 1),
+                ls=("--", "-.", ":")[j % 3],
+                lw=1.4,
+                label=label,
+            )
+        ax.axvspan(lam.min(), lo, color="0.85", zorder=0)
+        ax.axvspan(hi, lam.max(), color="0.85", zorder=0)
+        ax.set_xlim(lam.min(), lam.max())
+        # The valid band's values set the scale: the top from all, the bottom from the
+        # spectra (a record's PSD falls to rounding noise beyond the band it holds).
+        top = np.concatenate(shown)
+        low = np.concatenate(shown[1:]) if len(shown) > 1 else np.percentile(shown[0], 5)
+        top, low = top[top > 0], np.atleast_1d(low)[np.atleast_1d(low) > 0]
+        if top.size and low.size:
+            ax.set_ylim(low.min() / 30.0, top.max() * 10.0)
+        ax.invert_xaxis()
+        ax.set_title(names[comp])
+        ax.set_ylabel("PSD (mm²/(rad/m))")
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in axes[1]:
+        ax.set_xlabel("wavelength (m); shaded: outside the estimate's band")
+    axes[0, 0].legend(loc="lower left", fontsize=8)
+    fig.suptitle(title or f"Irregularity spectra of {estimate.source or 'a record'}")
+    return _save(fig, path)
 
 
 def _save(fig: plt.Figure, path: Path) -> Path:

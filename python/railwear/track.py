@@ -527,19 +527,39 @@ class TrackCase:
         t = sc - start[i]
         dk = (k1[i] - k0[i]) / ell[i]
         dp = (p1[i] - p0[i]) / ell[i]
-        kappa = k0[i] + dk * t
-        phi = p0[i] + dp * t
-        psi = psi0[i] + k0[i] * t + 0.5 * dk * t * t
-        outside = sq != sc
-        psi = psi + kappa * (sq - sc)  # constant curvature beyond the ends
-        dk = np.where(outside, 0.0, dk)
-        dp = np.where(outside, 0.0, dp)
-        sup = RAIL_SPACING * np.sin(np.abs(phi))
+        return _linear_sample(sq, sc, t, k0[i], dk, p0[i], dp, psi0[i])
 
-        def c(a: FloatArray) -> FloatArray:
-            return np.ascontiguousarray(a, dtype=np.float64)
 
-        return TrackSample(c(sq), c(kappa), c(dk), c(phi), c(dp), c(psi), c(sup))
+def _linear_sample(
+    s: FloatArray,
+    s_clipped: FloatArray,
+    t: FloatArray,
+    kappa0: FloatArray,
+    dkappa: FloatArray,
+    phi0: FloatArray,
+    dphi: FloatArray,
+    psi0: FloatArray,
+) -> TrackSample:
+    """Return the sample of a track whose curvature and cant are linear on each piece.
+
+    Per point: ``t`` from the start of its piece (of the clipped arc length), the
+    curvature, cant angle and heading at that start and the slopes of the piece; beyond
+    the track's ends (``s != s_clipped``) curvature and cant hold, the heading goes on at
+    that curvature and the slopes are zero. For :class:`TrackCase` and measured cases.
+    """
+    kappa = kappa0 + dkappa * t
+    phi = phi0 + dphi * t
+    psi = psi0 + kappa0 * t + 0.5 * dkappa * t * t
+    outside = s != s_clipped
+    psi = psi + kappa * (s - s_clipped)  # constant curvature beyond the ends
+    dk = np.where(outside, 0.0, dkappa)
+    dp = np.where(outside, 0.0, dphi)
+    sup = RAIL_SPACING * np.sin(np.abs(phi))
+
+    def c(a: FloatArray) -> FloatArray:
+        return np.ascontiguousarray(a, dtype=np.float64)
+
+    return TrackSample(c(s), c(kappa), c(dk), c(phi), c(dp), c(psi), c(sup))
 
 
 def paper_cases(unit_length: float = PAPER_UNIT_LENGTH) -> tuple[TrackCase, ...]:
