@@ -9,7 +9,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from railwear import cycle, results
+from railwear import cycle, results, track
 from railwear.errors import InvalidArgumentError
 
 # One car, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m.
@@ -349,3 +349,177 @@ def test_profiles_from_files_run_as_the_built_ins_and_bad_ones_are_named(tmp_pat
         cycle.run_cycle(replace(one, rail_profile=str(tmp_path / "missing.ban")), progress=False)
     with pytest.raises(InvalidArgumentError, match="rail_inclination"):
         cycle.run_cycle(replace(one, rail_inclination=-0.1), progress=False)
+
+
+# -- lines as data --------------------------------------------------------------------
+
+PAPER_TOML = "[tangent]\nshare = 0.719\n" + "".join(
+    f"[[curve]]\nradius = {r}\nshare = {s}\ncant = {h}\ntransition = {t}\n"
+    for r, s, h, t in track.PAPER_TABLE_1
+)
+
+
+def test_the_default_line_is_the_papers_cases_and_rate_bit_for_bit():
+    assert cycle._cases(cycle.CycleConfig()) == track.paper_cases()
+    assert cycle._cases(cycle.CycleConfig(line="paper")) == track.paper_cases()
+    # Quick runs: shortened as before lines were data (transitions plus 100 m at least).
+    for c, p in zip(cycle._cases(cycle.CycleConfig.quick()), track.paper_cases(), strict=True):
+        length = max(400.0, p.transition_length + 100.0)
+        assert c == (p.shortened(length) if p.length > length else p)
+    rng = np.random.default_rng(2)
+    outs = [
+        {
+            "tangent_per_m": rng.random(50),
+            "depth_per_m": rng.random(50),
+            "regions_tangent_per_m": rng.random((4, 50)),
+            "regions_depth_per_m": rng.random((4, 50)),
+        }
+        for _ in range(6)
+    ]
+    line = cycle._line(cycle.CycleConfig())
+    for pre in ("", "regions_"):
+        tangent = np.mean([np.asarray(o[pre + "tangent_per_m"]) for o in outs], axis=0)
+        pairs = zip(track.paper_cases(), outs, strict=True)
+        curves = sum(c.share * np.asarray(o[pre + "depth_per_m"]) for c, o in pairs)
+        old = track.PAPER_TANGENT_SHARE * tangent + curves
+        np.testing.assert_array_equal(cycle._line_rate(line, outs, regions=bool(pre)), old)
+
+
+def test_table_1_written_as_a_line_file_gives_the_default_cycle_to_the_last_bit(
+    uninterrupted, tmp_path
+):
+    from dataclasses import replace
+
+    path = tmp_path / "table-1.toml"
+    path.write_text(PAPER_TOML)
+    one = replace(SMALL, total_distance=1500e3, line=str(path))
+    with ThreadPoolExecutor(2) as pool:
+        r = cycle.run_cycle(one, None, executor=pool, progress=False)
+    full, _ = uninterrupted
+    np.testing.assert_array_equal(r.steps["unpowered"][0].depth, full.steps["unpowered"][0].depth)
+    assert r.cases == full.cases
+
+
+def test_a_user_line_and_a_measured_irregularity_record_run_a_short_cycle(tmp_path, monkeypatch):
+    from railwear import measured
+
+    line = tmp_path / "line.toml"
+    line.write_text(
+        'name = "two curves"\n[tangent]\nshare = 0.85\n'
+        '[[curve]]\nradius = 4000.0\ncant = 0.13\ntransition = 250.0\nshare = 0.1\nhand = "right"\n'
+        "[[curve]]\nradius = 9000.0\ncant = 0.1\ntransition = 200.0\nshare = 0.05\nname = 'wide'\n"
+    )
+    spectrum = track.china_ballastless()
+    gen = track.generate_irregularities(spectrum, 1000.0, seed=4).scaled(2.07)
+    record = measured.write_irregularities(tmp_path / "record.csv", gen)
+    cfg = cycle.CycleConfig(
+        cars=("unpowered",),
+        total_distance=1500e3,
+        case_length=200.0,
+        line=str(line),
+        irregularity_record=str(record),
+    )
+    with ThreadPoolExecutor(2) as pool:
+        r = cycle.run_cycle(cfg, tmp_path / "out", executor=pool, progress=False)
+    # Shortened to their transitions plus 100 m.
+    assert r.cases == ("R4000 (350 m)", "wide (300 m)")
+    depth = r.total_depth("unpowered")[-1]
+    assert np.isfinite(depth).all() and depth.max() > 0
+    assert results.read(tmp_path / "out" / "cycle.nc")["configuration"]["line"] == str(line)
+    # Each run takes the record from its start, as measured (what simulate_case hands
+    # the vehicle run, caught).
+    from railwear import vehicle
+
+    seen = {}
+
+    def catch(car, case, *args, irregularities=None, **kwargs):
+        seen["irr"] = irregularities
+
+    case = cycle._cases(cfg)[1]
+    monkeypatch.setattr(vehicle, "simulate", catch)
+    cycle.simulate_case(cfg, None, case, None, None)
+    s = np.arange(-22.0, case.length + 22.0, 0.1)
+    laid = seen["irr"].at(s)
+    inside = (s >= 0) & (s <= gen.s[-1])
+    np.testing.assert_allclose(
+        laid.left_vertical[inside], gen.at(s[inside]).left_vertical, atol=1e-9
+    )
+    np.testing.assert_allclose(
+        laid.right_lateral[inside], gen.at(s[inside]).right_lateral, atol=1e-9
+    )
+
+
+def test_a_measured_geometry_is_the_track_it_records(tmp_path):
+    # The R 7000 m case recorded on the run's 0.5 m grid and read without the low-pass:
+    # the car meets the same curvature and cant (to the rounding of the cant angle's
+    # sine and arcsine), so the run is the same to rounding.
+    from railwear import measured, profiles, vehicle
+
+    cfg = cycle.CycleConfig(cars=("unpowered",), total_distance=1500e3, case_length=200.0)
+    design = cycle._cases(cfg)[1]
+    s = np.arange(0.0, design.length + 1e-9, 0.5)
+    g = design.sample(s)
+    m = measured.MeasuredCase.from_record(
+        "rec", s, g.kappa, -track.RAIL_SPACING * np.sin(g.phi), cutoff=0.0
+    )
+    wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.rail_profile)
+    car = vehicle.Car.preset("unpowered")
+    a = cycle.simulate_case(cfg, car, design, wheel, rail)
+    b = cycle.simulate_case(cfg, car, m, wheel, rail)
+    np.testing.assert_allclose(b.normal, a.normal, rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(b.wheel_y, a.wheel_y, rtol=0, atol=1e-12)
+
+
+def test_a_measured_geometry_file_runs_the_cycle_as_a_line(tmp_path):
+    design = track.paper_cases()[0].shortened(600.0)
+    s = np.arange(0.0, design.length + 1e-9, 0.25)
+    g = design.sample(s)
+    path = tmp_path / "curve.csv"
+    np.savetxt(
+        path,
+        np.column_stack([s, 1e3 * g.kappa, -1.5e3 * np.sin(g.phi)]),
+        delimiter=",",
+        header="distance [m],curvature [1/km],cant [mm]",
+        comments="",
+    )
+    cfg = cycle.CycleConfig(cars=("unpowered",), total_distance=1500e3, line=str(path))
+    with ThreadPoolExecutor(2) as pool:
+        r = cycle.run_cycle(cfg, None, executor=pool, progress=False)
+    assert r.cases == ("curve",)
+    step = r.steps["unpowered"][0]
+    # The whole record counts (share 1): the line's rate is the record's.
+    np.testing.assert_allclose(
+        step.depth,
+        cycle._smoothed(step.case_depth[0], float(r.grid[1] - r.grid[0]), cfg.smoothing) * 1500e3,
+        rtol=1e-12,
+        atol=1e-18,
+    )
+    assert step.depth.max() > 0
+
+
+def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
+    from dataclasses import replace
+
+    from railwear import measured
+    from railwear.errors import InputFileError
+
+    bad = tmp_path / "bad.toml"
+    bad.write_text(PAPER_TOML.replace("radius = 7000.0", "radius = -7000.0"))
+    with pytest.raises(InputFileError, match="curve.2..radius") as info:
+        cycle.CycleConfig(line=str(bad)).validate()
+    assert info.value.path == str(bad) and info.value.column == "curve[2].radius"
+    with pytest.raises(InvalidArgumentError) as info:
+        cycle.CycleConfig(line=3.0).validate()  # type: ignore[arg-type]
+    assert info.value.argument == "line"
+    short = measured.write_irregularities(
+        tmp_path / "short.csv",
+        track.generate_irregularities(track.china_ballastless(), 700.0, seed=1),
+    )
+    base = cycle.CycleConfig(irregularity_record=str(short))
+    with pytest.raises(InvalidArgumentError, match="needs 1047.5 m") as info:
+        base.validate()  # the longest paper case, R 7000 m, is 1022.5 m
+    assert info.value.argument == "irregularity_record"
+    replace(base, case_length=200.0).validate()  # 640 m cases fit in 699.75 m
+    with pytest.raises(InvalidArgumentError) as info:
+        replace(base, case_length=200.0, irregularity_scale=1.0).validate()
+    assert info.value.argument == "irregularity_scale"

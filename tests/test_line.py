@@ -127,7 +127,9 @@ def test_line_cases_fill_the_unit_and_the_rate_weighs_by_share(ln, a, b):
     # Uniform section rates: the line's is the shares' mix of them.
     n = len(cases)
     rate = ln.rate([np.full(3, a)] * n, [np.full(3, b)] * n)
-    np.testing.assert_allclose(rate, ln.tangent_share * a + (1 - ln.tangent_share) * b, rtol=1e-9)
+    np.testing.assert_allclose(
+        rate, ln.tangent_share * a + (1 - ln.tangent_share) * b, rtol=1e-9, atol=1e-300
+    )
 
 
 def test_a_case_length_shortens_as_the_cycle_did():

@@ -1,12 +1,13 @@
 """The re-profiling cycle: wear the wheels of both cars over the line, step by step.
 
-Each mileage step (1500 km by default) runs every car on every track case (the paper's
-Table 1: six cases, each a tangent, a transition and a curve, weighted by its share of
-the line) with the current wheel profile and the line's irregularities, computes the wear
+Each mileage step (1500 km by default) runs every car on every track case of the line
+(:class:`railwear.line.Line`; by default the paper's Table 1: six cases, each a tangent,
+a transition and a curve, weighted by its share of the line) with the current wheel
+profile and the line's irregularities (generated, or a measured record), computes the wear
 of every recorded contact (Archard with Jendel's map, Rust), averages it over the car's
 wheels (left and right curves are equally frequent, so both wheels of an axle wear
-alike), scales it from the simulated distance to the step's mileage with the case
-weights, removes it from the profile along its normal, smooths the result and checks the
+alike), scales it from the simulated distance to the step's mileage with the line's
+shares, removes it from the profile along its normal, smooths the result and checks the
 flange. The steps repeat until the re-profiling mileage (210,000 km) or an invalid
 profile.
 
@@ -33,8 +34,9 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from railwear import calibrate, geometry, profiles, track, vehicle, wear
+from railwear import calibrate, geometry, measured, profiles, track, vehicle, wear
 from railwear.errors import InvalidArgumentError, ProfileError, RailwearError, WorkerError
+from railwear.line import Case, Line, case_data, case_from_data
 from railwear.profiles import Profile
 from railwear.progress import ProgressBar
 
@@ -101,6 +103,17 @@ class CycleConfig:
         Seed of the irregularities. Every case draws its series with this seed, but the
         series' lengths differ with the cases', so the realisations differ from case to
         case (the paper ran one measured set); every step repeats the same ones.
+    line
+        The line: None or ``"paper"`` for the paper's Table 1 (:meth:`Line.paper`), or a
+        line file, TOML or CSV, or a measured geometry record (:meth:`Line.read`; the
+        format in :mod:`railwear.line`).
+    irregularity_record
+        A measured irregularity record (CSV, :func:`railwear.measured.read_irregularities`)
+        to run instead of the irregularities drawn from ``spectrum``: every case runs on
+        it from its start, as measured (``spectrum``, ``seed`` and ``irregularity_scale``
+        then do not apply; the scale must stay at its default). It must span the longest
+        case and 25 m more. Each run reads it (once per process): a pool on other
+        machines needs the path there.
     friction
         Wheel-rail coefficient of friction, for the dynamics and the wear model (default
         :data:`railwear.vehicle.FRICTION`).
@@ -124,7 +137,7 @@ class CycleConfig:
         :func:`railwear.vehicle.car_parameters`).
     case_length
         If set, each track case is shortened to this length, m (for quick runs); the
-        case weights are kept.
+        line's shares are kept.
     wear_law
         ``"archard"`` (the paper's: Archard with Jendel's map) or ``"t-gamma"`` (the USFD
         wear function of the contact patch energy per area; no band).
@@ -172,6 +185,8 @@ class CycleConfig:
     spectrum: str = "china"
     irregularity_scale: float = 2.07
     seed: int = 1
+    line: str | None = None
+    irregularity_record: str | None = None
     friction: float = vehicle.FRICTION
     wheel_profile: str = "LMA"
     rail_profile: str = "60E1"
@@ -314,6 +329,20 @@ class CycleConfig:
             )
         if self.case_length is not None and not self.case_length > 100.0:
             raise InvalidArgumentError("`case_length` must be > 100 m", argument="case_length")
+        for name in ("line", "irregularity_record"):
+            if not isinstance(getattr(self, name), str | None):
+                raise InvalidArgumentError(f"`{name}` must be a file path or None", argument=name)
+        cases = _cases(self)  # reads the line: a bad file is named with its row and key
+        record = self.irregularity_record
+        if record is not None:
+            if self.irregularity_scale != CycleConfig.irregularity_scale:
+                raise InvalidArgumentError(
+                    "`irregularity_scale` scales the generated irregularities; a measured "
+                    "`irregularity_record` runs as measured (scale it in its file)",
+                    argument="irregularity_scale",
+                )
+            longest = max(cases, key=lambda c: c.length)
+            measured.covering(measured.load_record(record), longest.length, source=record)
 
 
 _SPECTRA: dict[str, Callable[[], track.IrregularitySpectrum]] = {
@@ -422,24 +451,30 @@ class CycleResult:
 def simulate_case(
     cfg: CycleConfig,
     car: vehicle.Car,
-    case: track.TrackCase,
+    case: Case,
     wheel: Profile,
     rail: Profile,
 ) -> vehicle.VehicleResult:
     """Run ``car`` on ``case`` as a step of the cycle ``cfg`` runs it.
 
     The line's irregularities (the configuration's spectrum, seed and scale, over the
-    case's length and 200 m more), its speed, sampling, drive step, friction and mounting.
+    case's length and 200 m more; or its measured record from the case's start), its
+    speed, sampling, drive step, friction and mounting.
     """
-    spectrum = _SPECTRA[cfg.spectrum]()
-    irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=cfg.seed)
+    if cfg.irregularity_record is None:
+        spectrum = _SPECTRA[cfg.spectrum]()
+        irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=cfg.seed)
+        irr = irr.scaled(cfg.irregularity_scale)
+    else:
+        record = measured.load_record(cfg.irregularity_record)
+        irr = measured.covering(record, case.length, source=cfg.irregularity_record)
     return vehicle.simulate(
         car,
         case,
         wheel,
         rail,
         speed=cfg.speed,
-        irregularities=irr.scaled(cfg.irregularity_scale),
+        irregularities=irr,
         output_rate=cfg.output_rate,
         drive_step=cfg.drive_step,
         mu=cfg.friction,
@@ -456,7 +491,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     """
     cfg = CycleConfig(**task["config"])  # type: ignore[arg-type]
     car = vehicle.Car.preset(str(task["car"]), cfg.car_parameters.get(str(task["car"])))
-    case = track.TrackCase(**task["case"])  # type: ignore[arg-type]
+    case = case_from_data(task["case"])  # type: ignore[arg-type]
     wheel = Profile(np.asarray(task["wheel_y"]), np.asarray(task["wheel_z"]), "wheel", "worn")
     rail = Profile(
         np.asarray(task["rail_y"]),
@@ -557,20 +592,18 @@ def _profile(cfg: CycleConfig, kind: str) -> Profile:
     return prof
 
 
-def _cases(cfg: CycleConfig) -> tuple[track.TrackCase, ...]:
-    """Return the paper's cases, shortened to ``case_length`` when set.
+def _line(cfg: CycleConfig) -> Line:
+    """Return the configuration's line (the paper's Table 1 for None or "paper")."""
+    return Line.paper() if cfg.line in (None, "paper") else Line.read(cfg.line)
 
-    A case is never shortened below its transitions plus 100 m of curve.
+
+def _cases(cfg: CycleConfig) -> tuple[Case, ...]:
+    """Return the line's cases, shortened to ``case_length`` when set.
+
+    A design case is never shortened below its transitions plus 100 m of curve
+    (:meth:`Line.cases`).
     """
-    cases = track.paper_cases()
-    if cfg.case_length is None:
-        return cases
-    out = []
-    for c in cases:
-        floor = c.transition_length + c.exit_transition_length + 100.0
-        length = max(cfg.case_length, floor)
-        out.append(c.shortened(length) if c.length > length else c)
-    return tuple(out)
+    return _line(cfg).cases(cfg.case_length)
 
 
 def _grid(profile: Profile, step: float) -> FloatArray:
@@ -580,22 +613,22 @@ def _grid(profile: Profile, step: float) -> FloatArray:
 
 
 def _line_rate(
-    cases: Sequence[track.TrackCase], outputs: Sequence[dict[str, object]], regions: bool = False
+    line: Line, outputs: Sequence[dict[str, object]], regions: bool = False
 ) -> FloatArray:
-    """Return the line's wear per metre from the cases' section rates.
+    """Return the line's wear per metre from the cases' section rates (:meth:`Line.rate`).
 
-    Table 1 gives the line's share of each curve radius and of tangent track (71.9 %).
-    Each radius's share takes the wear rate of its case's transition and curve, the
-    tangent share the mean rate over the cases' tangent sections (assumption: a curve's
+    The line gives its share of each curve and of tangent track (Table 1: 71.9 %). Each
+    curve's share takes the wear rate of its case's transition and curve, the tangent
+    share the mean rate over the cases' tangent sections (assumption: a curve's
     transitions belong to its share; the case lengths, which keep whole transitions,
     are only what is simulated). With ``regions``, the rates per region of the map with
     K = 1 (shape (4, grid); (0, grid) for the T-gamma law).
     """
     pre = "regions_" if regions else ""
-    tangent = np.mean([np.asarray(o[pre + "tangent_per_m"]) for o in outputs], axis=0)
-    pairs = zip(cases, outputs, strict=True)
-    curves = sum(c.share * np.asarray(o[pre + "depth_per_m"]) for c, o in pairs)
-    return track.PAPER_TANGENT_SHARE * tangent + curves
+    return line.rate(
+        [o[pre + "tangent_per_m"] for o in outputs],  # type: ignore[misc]
+        [o[pre + "depth_per_m"] for o in outputs],  # type: ignore[misc]
+    )
 
 
 def _smoothed(depth: FloatArray, ds: float, length: float) -> FloatArray:
@@ -690,7 +723,8 @@ def run_cycle(
     new = _profile(cfg, "wheel") if wheel is None else wheel
     # Read once and sent with every task as points: workers need no access to the file.
     rail = _profile(cfg, "rail") if rail is None else rail
-    cases = _cases(cfg)
+    line = _line(cfg)
+    cases = line.cases(cfg.case_length)
     grid = _grid(new, cfg.grid_step)
     result = CycleResult(
         config=cfg,
@@ -729,7 +763,7 @@ def run_cycle(
             if len(result.steps[cfg.cars[0]]) >= MAX_STEPS:
                 result.stopped = f"stopped after {MAX_STEPS} steps"
                 break
-            _one_step(cfg, cases, grid, rail, result, pool)
+            _one_step(cfg, line, cases, grid, rail, result, pool)
             if folder is not None:
                 _checkpoint_step(folder, result)
             worst = max(float(result.total_depth(c)[-1].max()) for c in cfg.cars)
@@ -788,7 +822,8 @@ def run_bounds(
 
 def _one_step(
     cfg: CycleConfig,
-    cases: Sequence[track.TrackCase],
+    line: Line,
+    cases: Sequence[Case],
     grid: FloatArray,
     rail: Profile,
     result: CycleResult,
@@ -810,7 +845,7 @@ def _one_step(
         task = {
             "config": conf,
             "car": car,
-            "case": asdict(case),
+            "case": case_data(case),
             "wheel_y": np.asarray(prof.y),
             "wheel_z": np.asarray(prof.z),
             "rail_y": np.asarray(rail.y),
@@ -843,7 +878,7 @@ def _one_step(
     # Each car's wear per metre of line, smoothed as applied (the filter is linear and its
     # clamp at zero commutes with a positive distance).
     per_car = {car: [outputs[(car, c.name)] for c in cases] for car in cfg.cars}
-    rates = {car: _smoothed(_line_rate(cases, per_car[car]), ds, cfg.smoothing) for car in cfg.cars}
+    rates = {car: _smoothed(_line_rate(line, per_car[car]), ds, cfg.smoothing) for car in cfg.cars}
     # One distance for both cars, so that their steps stay at the same mileages: the
     # longest step, cut to the end of the cycle and, with `max_step_depth`, to where the
     # faster-wearing car's deepest point reaches it.
@@ -855,7 +890,7 @@ def _one_step(
             distance = min(distance, max(cfg.max_step_depth / deepest, MIN_STEP))
     for car in cfg.cars:
         depth = rates[car] * distance
-        regions_per_m = _line_rate(cases, per_car[car], regions=True)
+        regions_per_m = _line_rate(line, per_car[car], regions=True)
         regions = np.array([_smoothed(d, ds, cfg.smoothing) * distance for d in regions_per_m])
         regions = regions if regions.size else None
         prof = result.profiles[car][-1]
