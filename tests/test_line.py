@@ -102,7 +102,9 @@ def test_the_example_line_reads_the_same_from_toml_and_csv():
 @st.composite
 def lines(draw):
     n = draw(st.integers(1, 5))
-    weights = draw(st.lists(st.floats(0.01, 1.0), min_size=n + 1, max_size=n + 1))
+    # The tangent's weight at least a third of all: room for up to 500 m of transitions.
+    weights = [draw(st.floats(0.5, 1.0))]
+    weights += draw(st.lists(st.floats(0.01, 0.2), min_size=n, max_size=n))
     shares = [w / sum(weights) for w in weights]
     curves = tuple(
         Curve(
@@ -328,3 +330,23 @@ def test_a_line_in_code_checks_its_parts():
         Line(0.8, (Curve(radius=4000.0, cant=0.1, transition=100.0, share=0.2, lead_in=0.0),))
     with pytest.raises(InvalidArgumentError, match="MeasuredCase"):
         MeasuredSection("x", 1.0)  # type: ignore[arg-type]
+
+
+def test_the_example_record_runs_with_the_example_line_and_the_papers():
+    from railwear import cycle
+
+    record = EXAMPLES / "irregularity-record-example.csv"
+    irr = measured.read_irregularities(record)
+    assert irr.s[-1] == pytest.approx(1300.0) and irr.s[1] == track.DEFAULT_DX
+    for ln in (None, str(EXAMPLES / "line-example.toml")):
+        cycle.CycleConfig(line=ln, irregularity_record=str(record)).validate()
+
+
+def test_the_docs_worked_example_reads_as_a_line(tmp_path):
+    doc = (Path(__file__).parent.parent / "docs" / "your-own-line.md").read_text()
+    block = doc.split("```toml\n", 1)[1].split("```", 1)[0]
+    ln = Line.read(write(tmp_path, "doc.toml", block))
+    assert [c.name for c in ln.cases()] == ["R5500", "R8000", "R11000"]
+    csv_block = doc.split("```\nname,radius", 1)[1].split("```", 1)[0]
+    example = (EXAMPLES / "line-example.csv").read_text()
+    assert "name,radius" + csv_block in example

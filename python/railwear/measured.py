@@ -542,7 +542,12 @@ def read_irregularities(path: str | os.PathLike[str], *, dx: float = DEFAULT_DX)
 
 
 def write_irregularities(
-    path: str | os.PathLike[str], irregularities: Irregularities, *, unit: str = "mm"
+    path: str | os.PathLike[str],
+    irregularities: Irregularities,
+    *,
+    unit: str = "mm",
+    decimals: int | None = None,
+    comment: str = "",
 ) -> Path:
     """Write irregularities as a record :func:`read_irregularities` reads.
 
@@ -553,7 +558,11 @@ def write_irregularities(
     irregularities
         Series on a 1-D grid.
     unit
-        ``"mm"`` (written to 1 nm) or ``"m"`` (to 1e-12 m).
+        ``"mm"`` or ``"m"``.
+    decimals
+        Decimals written (default 6 in mm, 12 in m: 1 nm, 1e-12 m).
+    comment
+        Lines written before the header, each prefixed ``# ``.
 
     Returns
     -------
@@ -563,7 +572,7 @@ def write_irregularities(
     if unit not in ("mm", "m"):
         raise InvalidArgumentError("`unit` must be 'mm' or 'm'", argument="unit")
     f = 1e3 if unit == "mm" else 1.0
-    digits = 6 if unit == "mm" else 12
+    digits = (6 if unit == "mm" else 12) if decimals is None else int(decimals)
     irr = irregularities
     cols = [irr.s] + [np.asarray(getattr(irr, c)) * f for c in COMPONENTS]
     head = f"distance [m],level [{unit}],alignment [{unit}],cross level [{unit}],gauge [{unit}]"
@@ -572,7 +581,7 @@ def write_irregularities(
         out,
         np.column_stack(cols),
         delimiter=",",
-        header=head,
+        header="".join(f"# {line}\n" for line in comment.splitlines()) + head,
         comments="",
         fmt=["%.6f"] + [f"%.{digits}f"] * 4,
     )
