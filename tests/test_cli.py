@@ -61,6 +61,21 @@ def test_a_bad_option_is_one_line_naming_it_and_leaves_nothing(tmp_path, capsys,
     assert not out.exists()
 
 
+def test_a_bad_line_or_record_file_is_one_line_naming_it(tmp_path, capsys):
+    line = tmp_path / "line.toml"
+    line.write_text("[tangent]\nshare = 0.9\n[[curve]]\nradius = 4000.0\ncant = 120\n")
+    assert exit_status(["cycle", "--line", str(line), "--out", str(tmp_path / "o")]) == 2
+    one_error_line(capsys, str(line), "curve[1]")
+    record = tmp_path / "record.csv"
+    record.write_text("distance [m],level [mm],alignment [mm],cross level [mm],gauge [mm]\n")
+    record.write_text(record.read_text() + "0,0,0,0,0\n0.5,0,0,0,0\n")
+    assert (
+        exit_status(["cycle", "--irregularities", str(record), "--out", str(tmp_path / "o")]) == 2
+    )
+    one_error_line(capsys, "--irregularities", str(record), "spans 0.5 m")
+    assert not (tmp_path / "o").exists()
+
+
 def test_a_profile_file_of_an_unknown_format_names_the_accepted_suffixes(
     tmp_path, capsys, monkeypatch
 ):

@@ -44,6 +44,8 @@ CYCLE_OPTIONS = {
     "wear_scale": "--wear-scale",
     "calibration": "--calibration",
     "hardness": "--hardness",
+    "line": "--line",
+    "irregularity_record": "--irregularities",
     "workers": "--workers",
     "out": "--out",
 }
@@ -96,6 +98,17 @@ def _main(argv: list[str] | None) -> int:
     cyc.add_argument(
         "--rail",
         help="rail profile: a built-in name or a profile file (default: 60E1)",
+    )
+    cyc.add_argument(
+        "--line",
+        metavar="FILE",
+        help="the line: a TOML or CSV line file, or a measured geometry CSV (default: the "
+        "paper's Table 1; formats: docs/your-own-line.md)",
+    )
+    cyc.add_argument(
+        "--irregularities",
+        metavar="FILE",
+        help="a measured irregularity record (CSV) to run instead of the generated irregularities",
     )
     cyc.add_argument(
         "--flange-back",
@@ -336,6 +349,8 @@ def _cycle(args: argparse.Namespace) -> int:
         "flange_back": args.flange_back,
         "hardness": args.hardness,
         "wear_scale": args.wear_scale,
+        "line": args.line,
+        "irregularity_record": args.irregularities,
     }
     out: Path = args.out
     try:
