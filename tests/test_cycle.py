@@ -523,3 +523,33 @@ def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
     with pytest.raises(InvalidArgumentError) as info:
         replace(base, case_length=200.0, irregularity_scale=1.0).validate()
     assert info.value.argument == "irregularity_scale"
+
+
+def test_a_checkpoint_from_before_lines_were_data_resumes(uninterrupted, tmp_path):
+    import json
+    import shutil
+
+    full, out = uninterrupted
+    old = tmp_path / "old"
+    shutil.copytree(out / cycle.CHECKPOINT, old / cycle.CHECKPOINT)
+    conf = old / cycle.CHECKPOINT / "config.json"
+    data = json.loads(conf.read_text())
+    del data["line"], data["irregularity_record"]
+    conf.write_text(json.dumps(data, sort_keys=True))
+    r = cycle.run_cycle(SMALL, old, executor=ThreadPoolExecutor(1), progress=False)
+    np.testing.assert_array_equal(r.total_depth("unpowered"), full.total_depth("unpowered"))
+    # Another line is another configuration.
+    with pytest.raises(InvalidArgumentError) as info:
+        from dataclasses import replace
+
+        line = tmp_path / "l.toml"
+        line.write_text(PAPER_TOML)
+        cycle.run_cycle(replace(SMALL, line=str(line)), old, progress=False)
+    assert info.value.argument == "out"
+
+
+def test_the_summary_names_the_line_and_the_irregularities(uninterrupted):
+    full, _ = uninterrupted
+    text = results.summary_markdown(full)
+    assert "line: the paper's Table 1 (R3000 (480 m), R7000 (640 m)" in text
+    assert "china irregularities x 2.07 (seed 1)" in text

@@ -979,8 +979,12 @@ def _resume(folder: Path, result: CycleResult) -> None:
     if not config.exists():
         return
     try:
-        same = json.loads(config.read_text()) == json.loads(_config_json(result.config))
-    except (OSError, ValueError) as exc:
+        written = json.loads(config.read_text())
+        # A checkpoint from before lines were data ran what these fields' None runs.
+        for key in ("line", "irregularity_record"):
+            written.setdefault(key, None)
+        same = written == json.loads(_config_json(result.config))
+    except (OSError, ValueError, AttributeError) as exc:
         raise InvalidArgumentError(
             f"{config} is not a readable railwear checkpoint ({type(exc).__name__}): use "
             "another --out or delete the folder",

@@ -259,12 +259,18 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
     (:func:`railwear.cycle.run_bounds`), add their depths.
     """
     cfg = result.config
+    line = "the paper's Table 1" if cfg.line in (None, "paper") else cfg.line
+    irregularities = (
+        f"{cfg.spectrum} irregularities x {cfg.irregularity_scale:g} (seed {cfg.seed})"
+        if cfg.irregularity_record is None
+        else f"measured irregularities {cfg.irregularity_record}"
+    )
     lines = [
         "# railwear cycle summary",
         "",
         f"Cars: {', '.join(cfg.cars)}; {cfg.step_rule()} up to "
-        f"{cfg.total_distance / 1e3:.0f} km; {cfg.spectrum} irregularities x "
-        f"{cfg.irregularity_scale:g} (seed {cfg.seed}); {cfg.wheel_profile} wheels on "
+        f"{cfg.total_distance / 1e3:.0f} km; line: {line} "
+        f"({', '.join(result.cases)}); {irregularities}; {cfg.wheel_profile} wheels on "
         f"{cfg.rail_profile} rails "
         + (f"at 1:{1 / math.tan(cfg.rail_inclination):.0f}" if cfg.rail_inclination else "upright")
         + ", flange back "
