@@ -350,3 +350,10 @@ def test_the_docs_worked_example_reads_as_a_line(tmp_path):
     csv_block = doc.split("```\nname,radius", 1)[1].split("```", 1)[0]
     example = (EXAMPLES / "line-example.csv").read_text()
     assert "name,radius" + csv_block in example
+
+
+def test_a_file_error_is_an_invalid_argument_of_the_one_hierarchy():
+    from railwear.errors import RailwearError
+
+    assert issubclass(InputFileError, InvalidArgumentError)
+    assert issubclass(InputFileError, RailwearError) and issubclass(InputFileError, ValueError)

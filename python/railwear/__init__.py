@@ -3,8 +3,9 @@
 Pipeline stages, one module each: ``profiles`` (wheel and rail profiles), ``geometry``
 (wheelset-track contact geometry, equivalent conicity), ``contact`` (Hertz, Kalker,
 FASTSIM), ``gear`` (the traction transmission: gear mesh element, motor, drive train),
-``track`` (track cases and irregularities), ``vehicle`` (the cars on the track); wear,
-cycle and results follow.
+``track`` (track cases and irregularities), ``line`` (a line as data: its curves and
+their shares), ``measured`` (a recording car's geometry and irregularity records),
+``vehicle`` (the cars on the track); wear, cycle and results follow.
 """
 
 from railwear import contact, errors, gear, geometry, profiles, track, vehicle
