@@ -83,7 +83,7 @@ def gear(path: str) -> None:
     ):
         for scale in (CFG.irregularity_scale, 0.0):
             r = _drive(wheel, tangent, scale)
-            keep = r.position > vehicle.CAR_HALF_LENGTH + vehicle.IRREGULARITY_FADE
+            keep = r.position > vehicle.Car.preset("motor").lead + vehicle.IRREGULARITY_FADE
             g = r.gear_statistics
             fx = r.fx[keep].sum(axis=2).std(axis=0).mean()
             print(

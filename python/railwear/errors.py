@@ -10,6 +10,7 @@ from __future__ import annotations
 __all__ = [
     "RailwearError",
     "InvalidArgumentError",
+    "InputFileError",
     "CarFileError",
     "MissingDependencyError",
     "ProfileError",
@@ -75,11 +76,51 @@ class SpecError(InvalidArgumentError):
         self.field = field
 
 
-class CarFileError(InvalidArgumentError):
+class InputFileError(InvalidArgumentError):
+    """A data file (a line, a measured geometry or irregularity record) cannot be used.
+
+    Raised by the readers of :mod:`railwear.line` and :mod:`railwear.measured`. The
+    message starts with where the problem is: the file, then the row (CSV: the 1-based
+    line of the file, the header being row 1) and the column or key, e.g.
+    ``line.csv, row 4, column "cant [mm]": ...`` or ``line.toml, key curve[2].radius: ...``.
+
+    Parameters
+    ----------
+    message
+        What is wrong, starting with where.
+    path
+        The file.
+    row
+        1-based line of the file, where the problem is at a row (CSV).
+    column
+        The column as written in the header (CSV) or the key (TOML, e.g.
+        ``curve[2].radius``), where the problem is at one; also set as ``argument``.
+    value
+        The offending value, where it is a number.
+
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        path: str,
+        row: int | None = None,
+        column: str | None = None,
+        value: float | None = None,
+    ) -> None:
+        super().__init__(message, argument=column, value=value)
+        self.path = path
+        self.row = row
+        self.column = column
+
+
+class CarFileError(InputFileError):
     """A car file (:meth:`railwear.vehicle.Car.from_file`) is invalid.
 
     The message names the file, the entry and the field, e.g. ``my-car.toml: element
-    "primary spring 1 left", field `k[2]`: `1.2 kg` is in kg, the field takes N/m``.
+    "primary spring 1 left", field `k[2]`: `carbody_mass` is in kg, the field takes N/m``.
+    ``path`` is the file and ``column`` the field, as for the other data files.
 
     Parameters
     ----------
@@ -103,9 +144,10 @@ class CarFileError(InvalidArgumentError):
         entry: str | None = None,
         field: str | None = None,
     ) -> None:
+        super().__init__(message, path=file or "", column=field)
         # A parameter's error is about that parameter, whichever of its fields.
-        name = entry[len('parameter "') : -1] if entry and entry.startswith('parameter "') else None
-        super().__init__(message, argument=name or field)
+        if entry and entry.startswith('parameter "'):
+            self.argument = entry[len('parameter "') : -1]
         self.file = file
         self.entry = entry
         self.field = field
