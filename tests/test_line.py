@@ -342,9 +342,10 @@ def test_the_example_record_runs_with_the_example_line_and_the_papers():
         cycle.CycleConfig(line=ln, irregularity_record=str(record)).validate()
 
 
-def test_the_docs_worked_example_reads_as_a_line(tmp_path):
-    doc = (Path(__file__).parent.parent / "docs" / "your-own-line.md").read_text()
-    block = doc.split("```toml\n", 1)[1].split("```", 1)[0]
+@pytest.mark.parametrize("doc", ["README.md", "docs/line-files.md"])
+def test_the_docs_worked_example_reads_as_a_line(tmp_path, doc):
+    doc = (Path(__file__).parent.parent / doc).read_text()
+    block = next(b for b in doc.split("```toml\n")[1:] if "[tangent]" in b).split("```", 1)[0]
     ln = Line.read(write(tmp_path, "doc.toml", block))
     assert [c.name for c in ln.cases()] == ["R5500", "R8000", "R11000"]
     csv_block = doc.split("```\nname,radius", 1)[1].split("```", 1)[0]
