@@ -30,13 +30,13 @@ def batch():
 
 
 def test_numpy_baseline_matches_rust():
-    ref = contact.fastsim(A, B, N, CREEP, mu=MU, shear_modulus=G, poisson=NU)
+    ref = contact.fastsim(A, B, N, CREEP, friction=MU, shear_modulus=G, poisson=NU)
     fx, fy, mz = fastsim_numpy(A, B, N, *CREEP, MU, G, NU)
     assert fx == pytest.approx(ref.fx, rel=1e-10) and fy == pytest.approx(ref.fy, rel=1e-10)
 
 
 def test_fastsim_single_rust(benchmark):
-    benchmark(contact.fastsim, A, B, N, CREEP, mu=MU, shear_modulus=G, poisson=NU)
+    benchmark(contact.fastsim, A, B, N, CREEP, friction=MU, shear_modulus=G, poisson=NU)
 
 
 def test_fastsim_single_numpy(benchmark):
@@ -44,7 +44,9 @@ def test_fastsim_single_numpy(benchmark):
 
 
 def test_fastsim_batch_rust_100k(benchmark, batch):
-    benchmark.pedantic(contact.fastsim_batch, kwargs=dict(batch, mu=MU), rounds=5, iterations=1)
+    benchmark.pedantic(
+        contact.fastsim_batch, kwargs=dict(batch, friction=MU), rounds=5, iterations=1
+    )
 
 
 def test_fastsim_batch_numpy_1k(benchmark, batch):
@@ -68,7 +70,9 @@ def test_fastsim_batch_numpy_1k(benchmark, batch):
 
 def test_creep_law_fast_100k(benchmark, batch):
     contact.creep_forces_fast(A, B, N, *CREEP)  # build the table outside the timing
-    benchmark.pedantic(contact.creep_forces_fast, kwargs=dict(batch, mu=MU), rounds=5, iterations=1)
+    benchmark.pedantic(
+        contact.creep_forces_fast, kwargs=dict(batch, friction=MU), rounds=5, iterations=1
+    )
 
 
 def test_hertz_100k(benchmark, batch):

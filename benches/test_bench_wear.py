@@ -21,13 +21,13 @@ def samples():
     normal = rng.uniform(5e4, 9e4, M)
     normal[::10] = 0.0
     return dict(
-        normal=normal,
+        normal_force=normal,
         a=rng.uniform(4e-3, 8e-3, M),
         b=rng.uniform(3e-3, 7e-3, M),
         xi=rng.uniform(-2e-3, 2e-3, M),
         eta=rng.uniform(-1e-3, 1e-3, M),
         phi=rng.uniform(-0.5, 0.5, M),
-        wheel_y=rng.uniform(-1e-2, 1e-2, M),
+        profile_position=rng.uniform(-1e-2, 1e-2, M),
         radius=np.full(M, 0.43),
         speed=300 / 3.6,
     )

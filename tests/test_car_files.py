@@ -51,7 +51,7 @@ def test_a_car_written_to_a_file_reads_back_the_same(tmp_path: Path) -> None:
     assert back.parameters() == car.parameters()
     assert back.static_wheel_load == car.static_wheel_load
     runs = [vehicle.simulate(c, length=20.0, output_rate=250.0) for c in (car, back)]
-    assert np.array_equal(runs[0].normal, runs[1].normal)
+    assert np.array_equal(runs[0].normal_force, runs[1].normal_force)
     assert np.array_equal(runs[0].coordinates, runs[1].coordinates)
     assert vehicle.Car.load(path) == back
     assert vehicle.Car.load("unpowered") == vehicle.Car.preset("unpowered")

@@ -467,7 +467,7 @@ def test_a_measured_geometry_is_the_track_it_records(tmp_path):
     car = vehicle.Car.preset("unpowered")
     a = cycle.simulate_case(cfg, car, design, wheel, rail)
     b = cycle.simulate_case(cfg, car, m, wheel, rail)
-    np.testing.assert_allclose(b.normal, a.normal, rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(b.normal_force, a.normal_force, rtol=1e-9, atol=1e-6)
     np.testing.assert_allclose(b.wheel_y, a.wheel_y, rtol=0, atol=1e-12)
 
 

@@ -19,8 +19,8 @@ def test_fast_law_within_stated_tolerance():
     eta = rng.uniform(-1e-2, 1e-2, m) * rng.uniform(0, 1, m) ** 2
     phi = rng.uniform(-3.0, 3.0, m) * rng.uniform(0, 1, m)
     mu = rng.uniform(0.15, 0.5, m)
-    ref = contact.fastsim_batch(a, b, n, xi, eta, phi, mu=mu, nx=25, ny=25)
-    fast = contact.creep_forces_fast(a, b, n, xi, eta, phi, mu=mu)
+    ref = contact.fastsim_batch(a, b, n, xi, eta, phi, friction=mu, nx=25, ny=25)
+    fast = contact.creep_forces_fast(a, b, n, xi, eta, phi, friction=mu)
     err = np.hypot(fast.fx - ref.fx, fast.fy - ref.fy) / (mu * n)
     # Normalised creepages, computed here from Kalker's coefficients.
     k = contact.kalker_coefficients(a, b)

@@ -31,7 +31,7 @@ def linear(a, b, xi, eta, phi, nu=NU):  # noqa: D103
 
 @given(a=semi, b=semi, n=load, xi=creep, eta=creep, phi=spin, mu=friction, tb=bound)
 def test_force_bounded_by_friction(a, b, n, xi, eta, phi, mu, tb):
-    r = contact.fastsim(a, b, n, (xi, eta, phi), mu=mu, nx=15, ny=15, traction_bound=tb)
+    r = contact.fastsim(a, b, n, (xi, eta, phi), friction=mu, nx=15, ny=15, traction_bound=tb)
     assert math.hypot(r.fx, r.fy) <= mu * n * (1 + 1e-12)
     # Locally too: no traction exceeds the bound's share of the cell.
     assert np.all(np.isfinite(r.px)) and np.all(np.isfinite(r.sx))
@@ -39,15 +39,15 @@ def test_force_bounded_by_friction(a, b, n, xi, eta, phi, mu, tb):
 
 @given(a=semi, b=semi, n=load, mu=friction, tb=bound)
 def test_zero_creepage_zero_force(a, b, n, mu, tb):
-    r = contact.fastsim(a, b, n, (0.0, 0.0, 0.0), mu=mu, traction_bound=tb)
+    r = contact.fastsim(a, b, n, (0.0, 0.0, 0.0), friction=mu, traction_bound=tb)
     assert r.fx == 0.0 and r.fy == 0.0 and r.mz == 0.0
     assert not r.slip.any()
 
 
 @given(a=semi, b=semi, n=load, xi=creep, eta=creep, phi=spin, mu=friction, tb=bound)
 def test_odd_in_creepages(a, b, n, xi, eta, phi, mu, tb):
-    p = contact.fastsim(a, b, n, (xi, eta, phi), mu=mu, nx=12, ny=9, traction_bound=tb)
-    m = contact.fastsim(a, b, n, (-xi, -eta, -phi), mu=mu, nx=12, ny=9, traction_bound=tb)
+    p = contact.fastsim(a, b, n, (xi, eta, phi), friction=mu, nx=12, ny=9, traction_bound=tb)
+    m = contact.fastsim(a, b, n, (-xi, -eta, -phi), friction=mu, nx=12, ny=9, traction_bound=tb)
     tol = 1e-12 * mu * n
     assert abs(p.fx + m.fx) <= tol and abs(p.fy + m.fy) <= tol
     assert abs(p.mz + m.mz) <= tol * max(a, b)
@@ -66,7 +66,7 @@ def test_longitudinal_force_monotone(a, b, n, tb, xs):
 def test_full_sliding_gives_mu_n(a, b, n, mu, tb, ang):
     c = 10.0
     r = contact.fastsim(
-        a, b, n, (c * math.cos(ang), c * math.sin(ang), 0.0), mu=mu, traction_bound=tb
+        a, b, n, (c * math.cos(ang), c * math.sin(ang), 0.0), friction=mu, traction_bound=tb
     )
     assert math.hypot(r.fx, r.fy) == pytest.approx(mu * n, rel=1e-9)
     assert r.slip.all()
@@ -89,14 +89,14 @@ def test_full_sliding_gives_mu_n(a, b, n, mu, tb, ang):
 def test_normalised_forces_depend_only_on_normalised_creepages(a, b, n, xi, eta, phi, mu, s, k, gm):
     # Scale the patch by s (b/a kept), the load by k and G by gm; scale the creepages so
     # that xi* = G a b C11 xi / (3 mu N) (likewise eta*, phi*) are unchanged.
-    r1 = contact.fastsim(a, b, n, (xi, eta, phi), mu=mu, shear_modulus=G, nx=10, ny=10)
+    r1 = contact.fastsim(a, b, n, (xi, eta, phi), friction=mu, shear_modulus=G, nx=10, ny=10)
     f = k / (s * s * gm)
     r2 = contact.fastsim(
         s * a,
         s * b,
         k * n,
         (xi * f, eta * f, phi * f / s),
-        mu=mu,
+        friction=mu,
         shear_modulus=G * gm,
         nx=10,
         ny=10,
@@ -175,9 +175,9 @@ def test_batch_equals_single_and_broadcasts():
     xi = rng.uniform(-3e-3, 3e-3, m)
     eta = rng.uniform(-3e-3, 3e-3, m)
     phi = rng.uniform(-1, 1, m)
-    out = contact.fastsim_batch(a, b, 7e4, xi, eta, phi, mu=0.3, nx=20, ny=20)
+    out = contact.fastsim_batch(a, b, 7e4, xi, eta, phi, friction=0.3, nx=20, ny=20)
     for k in (0, 17, 499):
-        r = contact.fastsim(a[k], b[k], 7e4, (xi[k], eta[k], phi[k]), mu=0.3)
+        r = contact.fastsim(a[k], b[k], 7e4, (xi[k], eta[k], phi[k]), friction=0.3)
         assert out.fx[k] == r.fx and out.fy[k] == r.fy and out.mz[k] == r.mz
     grid = contact.fastsim_batch(6e-3, 4e-3, 7e4, np.zeros((3, 1)) + 1e-3, np.zeros(4), 0.0)
     assert grid.fx.shape == (3, 4)
@@ -191,8 +191,8 @@ def test_batch_equals_single_and_broadcasts():
         ("b", -1e-3),
         ("normal_force", -7e4),
         ("normal_force", float("inf")),
-        ("mu", 0.0),
-        ("mu", float("nan")),
+        ("friction", 0.0),
+        ("friction", float("nan")),
         ("shear_modulus", -1.0),
         ("poisson", 0.9),
     ],

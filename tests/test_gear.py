@@ -22,34 +22,34 @@ rate = st.floats(-0.5, 0.5)
 @given(d=st.floats(-GAP, GAP), dd=rate, p=phase)
 def test_no_force_inside_the_backlash(d, dd, p):
     f = gear.mesh_force(G, d, dd, p, equivalent_mass=M_E)
-    assert f.normal == 0.0 and f.friction == 0.0
+    assert f.normal_force == 0.0 and f.friction_force == 0.0
 
 
 @given(d=delta, p=phase)
 def test_odd_in_transmission_error_without_damping_and_friction(d, p):
-    kw = dict(equivalent_mass=M_E, damping_ratio=0.0, mu=0.0)
+    kw = dict(equivalent_mass=M_E, damping_ratio=0.0, tooth_friction=0.0)
     a = gear.mesh_force(G, d, 0.0, p, **kw)
     b = gear.mesh_force(G, -d, 0.0, p, **kw)
-    assert a.normal == -b.normal
+    assert a.normal_force == -b.normal_force
 
 
 @given(d1=delta, d2=delta, p=phase)
 def test_monotone_in_transmission_error(d1, d2, p):
     lo, hi = sorted((d1, d2))
     f = gear.mesh_force(G, [lo, hi], 0.0, p, equivalent_mass=M_E, damping_ratio=0.0)
-    assert f.normal[1] >= f.normal[0]
+    assert f.normal_force[1] >= f.normal_force[0]
 
 
 @given(d=st.floats(2 * GAP, 5e-4), p=phase)
 def test_force_is_stiffness_times_overlap(d, p):
     f = gear.mesh_force(G, d, 0.0, p, equivalent_mass=M_E, damping_ratio=0.0)
-    assert f.normal == pytest.approx(G.mesh_stiffness(p) * (d - GAP), rel=1e-12)
+    assert f.normal_force == pytest.approx(G.mesh_stiffness(p) * (d - GAP), rel=1e-12)
 
 
 @given(d=st.floats(2 * GAP, 5e-4), p=phase, mu=st.floats(0.0, 0.2))
 def test_friction_bounded_by_coulomb(d, p, mu):
-    f = gear.mesh_force(G, d, 0.0, p, equivalent_mass=M_E, mu=mu)
-    assert abs(f.friction) <= mu * abs(f.normal) * (1 + 1e-12)
+    f = gear.mesh_force(G, d, 0.0, p, equivalent_mass=M_E, tooth_friction=mu)
+    assert abs(f.friction_force) <= mu * abs(f.normal_force) * (1 + 1e-12)
 
 
 @given(p=phase)
@@ -110,7 +110,7 @@ def test_force_continuous_at_the_backlash_edges(p, side, eps):
     # (1e-19 m: the rounding of gap + eps).
     d = side * (GAP + eps)
     f = gear.mesh_force(G, d, 0.0, p, equivalent_mass=M_E, damping_ratio=0.0)
-    assert abs(f.normal) <= G.mesh_stiffness(p) * (eps + 1e-19) * (1 + 1e-9)
+    assert abs(f.normal_force) <= G.mesh_stiffness(p) * (eps + 1e-19) * (1 + 1e-9)
     # In contact only when gap + eps rounds above the gap.
     assert f.contact_state == (side if abs(d) > GAP else 0.0)
 
@@ -120,7 +120,7 @@ def test_contact_state_and_stresses(d, p, sign):
     f = gear.mesh_force(G, sign * d, 0.0, p, equivalent_mass=M_E)
     assert f.contact_state == sign
     assert f.stress_nominal > 0 and f.stress_hertz > 0
-    assert f.stress_nominal == pytest.approx(G.contact_stress(abs(f.normal)), rel=1e-12)
+    assert f.stress_nominal == pytest.approx(G.contact_stress(abs(f.normal_force)), rel=1e-12)
     inside = gear.mesh_force(G, 0.5 * GAP * sign, 0.0, p, equivalent_mass=M_E)
     assert inside.contact_state == 0 and inside.stress_hertz == 0.0
 
@@ -135,7 +135,7 @@ def test_torques_derive_from_the_mesh_energy(tg, th, over):
     # phase = z2 (theta_g - theta_h) / 2 pi (the phase follows the gear in the housing).
     rb1 = G.properties()["base_radius_pinion"]
     tp = (GAP + over - gear.transmission_error(G, 0.0, tg, th)) / rb1
-    kw = dict(equivalent_mass=M_E, damping_ratio=0.0, mu=0.0)
+    kw = dict(equivalent_mass=M_E, damping_ratio=0.0, tooth_friction=0.0)
 
     def state(q):
         dte = gear.transmission_error(G, q[0], q[1], q[2])

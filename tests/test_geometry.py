@@ -31,7 +31,7 @@ def s1002_60e1():
         profiles.load("60E1"),
         nominal_radius=0.46,
         flange_back=1.360,
-        inclination=ALPHA,
+        rail_inclination=ALPHA,
         y=np.linspace(-0.010, 0.010, 401),
     )
 
@@ -39,7 +39,7 @@ def s1002_60e1():
 @pytest.mark.parametrize("gamma", [0.025, 0.05, 0.1])
 def test_cone_on_knife_edge(gamma):
     t = geometry.contact_table(
-        cone(gamma), knife_edge(), inclination=0.0, y=np.linspace(-0.008, 0.008, 81)
+        cone(gamma), knife_edge(), rail_inclination=0.0, y=np.linspace(-0.008, 0.008, 81)
     )
     dr = t.rolling_radius_difference
     # Exact for a rolled cone on knife edges at +-e: dr = 2 e sin(roll) and
@@ -60,7 +60,7 @@ def test_cone_on_knife_edge(gamma):
     small = geometry.contact_table(
         cone(gamma),
         knife_edge(),
-        inclination=0.0,
+        rail_inclination=0.0,
         nominal_radius=1e-3,
         y=np.linspace(-0.008, 0.008, 81),
     )
@@ -287,7 +287,7 @@ def test_rail_inclination_1_20():
     t = geometry.contact_table(
         profiles.load("S1002"),
         profiles.load("60E1"),
-        inclination=math.atan(1 / 20),
+        rail_inclination=math.atan(1 / 20),
         nominal_radius=0.46,
         flange_back=1.360,
         y=np.linspace(-0.006, 0.006, 121),

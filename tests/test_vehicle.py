@@ -70,7 +70,7 @@ def test_irregular_track_is_reproducible_and_loads_vary():
     irr = track.generate_irregularities(track.german_high_speed("low"), 1000.0, seed=7)
     a = vehicle.simulate(CAR, length=150.0, irregularities=irr)
     b = vehicle.simulate(CAR, length=150.0, irregularities=irr)
-    np.testing.assert_array_equal(a.normal, b.normal)
+    np.testing.assert_array_equal(a.normal_force, b.normal_force)
     late = a.position > 60.0
     q = a.track_fz.sum(axis=2)[late]
     # Wheel loads vary about their static value, by several per cent at 300 km/h.
@@ -220,7 +220,7 @@ def test_tightest_paper_curve_with_irregularities(kind):
     q = r.track_fz.sum(axis=2)[curve].mean(axis=0)
     outer = 1 if case.direction > 0 else 0  # right wheels are outer in a left curve
     assert q[outer::2].mean() > q[1 - outer :: 2].mean()
-    assert np.all(np.isfinite(r.normal))
+    assert np.all(np.isfinite(r.normal_force))
 
 
 def test_flange_climbing_stops_the_run_naming_time_and_place():
@@ -285,7 +285,7 @@ def test_a_default_step_that_diverges_runs_again_at_half_the_step():
     with pytest.warns(RuntimeWarning, match="running again at"):
         r = vehicle.simulate(light, length=30.0)
     assert r.time_step == pytest.approx(vehicle.DEFAULT_DT / 2)
-    assert np.all(np.isfinite(r.normal)) and r.position[-1] >= 29.9
+    assert np.all(np.isfinite(r.normal_force)) and r.position[-1] >= 29.9
     with pytest.raises(SimulationError):
         vehicle.simulate(light, length=30.0, dt=vehicle.DEFAULT_DT)
 

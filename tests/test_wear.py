@@ -259,13 +259,13 @@ def random_samples(m, seed=5):
     normal = rng.uniform(4e4, 9e4, m)
     normal[::7] = 0.0  # absent second contacts
     return dict(
-        normal=normal,
+        normal_force=normal,
         a=np.where(normal > 0, rng.uniform(4e-3, 8e-3, m), 0.0),
         b=np.where(normal > 0, rng.uniform(3e-3, 6e-3, m), 0.0),
         xi=rng.uniform(-2e-3, 2e-3, m),
         eta=rng.uniform(-1e-3, 1e-3, m),
         phi=rng.uniform(-0.5, 0.5, m),
-        wheel_y=rng.uniform(-8e-3, 8e-3, m),
+        profile_position=rng.uniform(-8e-3, 8e-3, m),
         radius=np.full(m, 0.43),
         speed=V,
     )
@@ -279,12 +279,12 @@ def test_deposit_conserves_volume():
     assert deposited == pytest.approx(r.volume, rel=1e-9)
     # The total is the sum of the patches' volumes per metre rolled times V dt.
     k = 1
-    assert s["normal"][k] > 0
+    assert s["normal_force"][k] > 0
     one = wear.accumulate(
         **{key: (v[k] if np.ndim(v) else v) for key, v in s.items()}, dt=2e-3, grid=GRID
     )
     w = wear.patch_wear(
-        s["a"][k], s["b"][k], s["normal"][k], (s["xi"][k], s["eta"][k], s["phi"][k]), V
+        s["a"][k], s["b"][k], s["normal_force"][k], (s["xi"][k], s["eta"][k], s["phi"][k]), V
     )
     assert one.volume == pytest.approx(w.volume_rate * V * 2e-3, rel=1e-12)
     assert one.mean_energy == pytest.approx(w.energy, rel=1e-12)
@@ -437,13 +437,13 @@ def test_region_depths_give_any_map_with_the_same_boundaries():
 def good():
     m = 30
     return dict(
-        normal=np.full(m, N),
+        normal_force=np.full(m, N),
         a=np.full(m, A),
         b=np.full(m, B),
         xi=np.full(m, XI),
         eta=np.zeros(m),
         phi=np.zeros(m),
-        wheel_y=np.zeros(m),
+        profile_position=np.zeros(m),
         radius=np.full(m, 0.43),
         speed=np.full(m, V),
     )
@@ -452,14 +452,14 @@ def good():
 @pytest.mark.parametrize(
     "name,value",
     [
-        ("normal", -1.0),
-        ("normal", float("nan")),
+        ("normal_force", -1.0),
+        ("normal_force", float("nan")),
         ("a", 0.0),
         ("b", float("inf")),
         ("xi", float("nan")),
         ("eta", float("inf")),
         ("phi", float("nan")),
-        ("wheel_y", float("nan")),
+        ("profile_position", float("nan")),
         ("radius", 0.0),
         ("speed", -83.0),
         ("speed", 0.0),
@@ -487,7 +487,7 @@ def test_bad_dt_sign_and_absent_contacts():
         wear.accumulate(**kw, dt=2e-3, grid=GRID, lateral_sign=sign)
     assert (info.value.argument, info.value.index) == ("lateral_sign", 5)
     # Absent contacts may carry zero ellipses and radii, but no NaN.
-    kw["normal"][8] = 0.0
+    kw["normal_force"][8] = 0.0
     kw["a"][8] = kw["radius"][8] = 0.0
     wear.accumulate(**kw, dt=2e-3, grid=GRID)
     kw["xi"][8] = float("nan")
@@ -501,7 +501,7 @@ def test_bad_dt_sign_and_absent_contacts():
     [
         (dict(hardness=0.0), "hardness"),
         (dict(hardness=float("nan")), "hardness"),
-        (dict(mu=-0.3), "mu"),
+        (dict(friction=-0.3), "friction"),
         (dict(poisson=0.7), "poisson"),
         (dict(nx=0), "nx"),
         (dict(traction_bound="square"), "traction_bound"),

@@ -227,7 +227,7 @@ def fastsim(
     normal_force: float,
     creepages: tuple[float, float, float] = (0.0, 0.0, 0.0),
     *,
-    mu: float = DRY_FRICTION,
+    friction: float = DRY_FRICTION,
     shear_modulus: float = STEEL_SHEAR_MODULUS,
     poisson: float = STEEL_POISSON,
     nx: int = DEFAULT_GRID,
@@ -249,7 +249,7 @@ def fastsim(
         Normal force, N.
     creepages
         ``(xi, eta, phi)``: longitudinal, lateral (dimensionless) and spin (rad/m).
-    mu
+    friction
         Coefficient of friction.
     shear_modulus, poisson
         Combined elastic constants of wheel and rail.
@@ -273,7 +273,7 @@ def fastsim(
         xi,
         eta,
         phi,
-        _scalar("mu", mu),
+        _scalar("friction", friction),
         _scalar("shear_modulus", shear_modulus),
         _scalar("poisson", poisson),
         _grid_size("nx", nx),
@@ -320,7 +320,7 @@ def fastsim_batch(
     eta: ArrayLike,
     phi: ArrayLike,
     *,
-    mu: ArrayLike = DRY_FRICTION,
+    friction: ArrayLike = DRY_FRICTION,
     shear_modulus: float = STEEL_SHEAR_MODULUS,
     poisson: float = STEEL_POISSON,
     nx: int = DEFAULT_GRID,
@@ -333,7 +333,9 @@ def fastsim_batch(
     entry is checked first: the error names the argument and the index of the first bad
     entry (in the flattened broadcast arrays).
     """
-    shape, arrs = _arrays(a=a, b=b, normal_force=normal_force, xi=xi, eta=eta, phi=phi, mu=mu)
+    shape, arrs = _arrays(
+        a=a, b=b, normal_force=normal_force, xi=xi, eta=eta, phi=phi, friction=friction
+    )
     out = _core.fastsim_many(
         *arrs,
         _scalar("shear_modulus", shear_modulus),
@@ -353,7 +355,7 @@ def creep_forces_fast(
     eta: ArrayLike,
     phi: ArrayLike,
     *,
-    mu: ArrayLike = DRY_FRICTION,
+    friction: ArrayLike = DRY_FRICTION,
     shear_modulus: float = STEEL_SHEAR_MODULUS,
     poisson: float = STEEL_POISSON,
 ) -> CreepForces:
@@ -367,7 +369,9 @@ def creep_forces_fast(
     sliding and other ratios run FASTSIM itself. Agrees with :func:`fastsim` on a 25 x 25
     grid within :data:`FAST_LAW_TOLERANCE` of ``mu N``.
     """
-    shape, arrs = _arrays(a=a, b=b, normal_force=normal_force, xi=xi, eta=eta, phi=phi, mu=mu)
+    shape, arrs = _arrays(
+        a=a, b=b, normal_force=normal_force, xi=xi, eta=eta, phi=phi, friction=friction
+    )
     out = _core.creep_table_many(
         *arrs, _scalar("shear_modulus", shear_modulus), _scalar("poisson", poisson)
     )

@@ -486,9 +486,9 @@ def simulate_case(
         irregularities=irr,
         output_rate=cfg.output_rate,
         drive_step=cfg.drive_step,
-        mu=cfg.friction,
+        friction=cfg.friction,
         flange_back=cfg.flange_back,
-        inclination=cfg.rail_inclination,
+        rail_inclination=cfg.rail_inclination,
     )
 
 
@@ -520,7 +520,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     # placed by arc length along the current profile.
     s_contact = np.interp(r.wheel_y, wheel.y, wheel.arc_length)
     dt_sample = float(r.time[1] - r.time[0])
-    wheels = r.normal.shape[1]
+    wheels = r.normal_force.shape[1]
     # The car centre is past the tangent once its front wheelset is (just ahead of it).
     on_tangent = keep & (r.position + car.lead < case.tangent_length)
     on_curve = keep & ~on_tangent
@@ -541,7 +541,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             return np.zeros((1 + regions, grid.size))
         distance = float(r.position[mask][-1] - r.position[mask][0]) + r.speed * dt_sample
         w = wear.accumulate(
-            r.normal[mask],
+            r.normal_force[mask],
             r.a[mask],
             r.b[mask],
             r.xi[mask],
@@ -555,7 +555,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             lateral_sign=wear.wheel_lateral_sign(wheels),
             law=law,
             hardness=cfg.hardness,
-            mu=cfg.friction,
+            friction=cfg.friction,
             slip_model=cfg.slip_model,  # type: ignore[arg-type]
         )
         depths = np.vstack([cfg.wear_scale * np.asarray(w.depth), w.region_depth[:regions]])
@@ -565,7 +565,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     # summed), averaged over the samples in which the wheel touches the rail.
     e = np.abs(r.fx * r.xi) + np.abs(r.fy * r.eta) + np.abs(r.mz * r.phi)
     wheel_e = e[keep][:, :2, :].sum(axis=2)
-    touching = r.normal[keep][:, :2, :].sum(axis=2) > 0
+    touching = r.normal_force[keep][:, :2, :].sum(axis=2) > 0
     lead = wheel_e[touching]
     gear: dict[str, float] = {}
     if r.gear_statistics["mesh_force_std"].size:

@@ -145,9 +145,9 @@ class MeshForces:
 
     Attributes
     ----------
-    normal
+    normal_force
         Normal tooth force along the line of action, N (positive on the drive flank).
-    friction
+    friction_force
         Tooth friction force on the pinion, perpendicular to the line of action, N.
     stiffness
         Mesh stiffness at the sample's phase, N/m.
@@ -170,8 +170,8 @@ class MeshForces:
 
     """
 
-    normal: FloatArray | float
-    friction: FloatArray | float
+    normal_force: FloatArray | float
+    friction_force: FloatArray | float
     stiffness: FloatArray | float
     stiffness_slope: FloatArray | float
     torque_pinion: FloatArray | float
@@ -192,11 +192,11 @@ def mesh_force(
     equivalent_mass: float,
     backlash_half_gap: float = BACKLASH_HALF_GAP,
     damping_ratio: float = DAMPING_RATIO,
-    mu: float = TOOTH_FRICTION,
+    tooth_friction: float = TOOTH_FRICTION,
 ) -> MeshForces:
     """Evaluate the gear mesh force element (arrays broadcast together).
 
-    ``normal = k(phase) (delta -+ gap) + c delta_dot`` outside the backlash dead zone
+    ``normal_force = k(phase) (delta -+ gap) + c delta_dot`` outside the backlash dead zone
     ``|delta| <= gap`` (zero inside), ``c = 2 damping_ratio sqrt(k_mean m_e)``; Coulomb
     tooth friction changes sign at the pitch point. Returns every output of the element
     (see :class:`MeshForces`).
@@ -212,7 +212,7 @@ def mesh_force(
     equivalent_mass
         Equivalent mass of the pair on the line of action, kg:
         ``1 / (rb1**2 / I1 + rb2**2 / I2)``.
-    backlash_half_gap, damping_ratio, mu
+    backlash_half_gap, damping_ratio, tooth_friction
         Backlash half-gap (m), damping ratio and friction coefficient.
 
     """
@@ -225,7 +225,7 @@ def mesh_force(
         scalar("backlash_half_gap", backlash_half_gap),
         scalar("damping_ratio", damping_ratio),
         scalar("equivalent_mass", equivalent_mass),
-        scalar("mu", mu),
+        scalar("tooth_friction", tooth_friction),
     )
     return MeshForces(**{name: shaped(shape, v) for name, v in out.items()})
 

@@ -201,7 +201,7 @@ def contact_table(
     nominal_radius: float = NOMINAL_RADIUS,
     flange_back: float = FLANGE_BACK_CRH380A,
     gauge: float = GAUGE,
-    inclination: float = INCLINATION_1_40,
+    rail_inclination: float = INCLINATION_1_40,
     gauge_depth: float = GAUGE_DEPTH,
     taping_line_offset: float = TAPING_LINE_OFFSET,
     y: npt.ArrayLike | None = None,
@@ -223,7 +223,7 @@ def contact_table(
         Flange-back spacing, m.
     gauge
         Track gauge, m, measured ``gauge_depth`` below the rail top.
-    inclination
+    rail_inclination
         Rail inclination, rad (``math.atan(1/40)`` for 1:40).
     gauge_depth
         Depth of the gauge measuring point below the rail top, m.
@@ -264,7 +264,7 @@ def contact_table(
         scalar("taping_line_offset", taping_line_offset),
         scalar("gauge", gauge),
         scalar("gauge_depth", gauge_depth),
-        scalar("inclination", inclination),
+        scalar("rail_inclination", rail_inclination),
     )
     primary = ContactPoints(**{f: d[f] for f in (*_FIELDS, "gap")})
     second = ContactPoints(**{f: d[f"second_{f}"] for f in (*_FIELDS, "gap")})

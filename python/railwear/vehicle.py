@@ -390,7 +390,7 @@ class VehicleResult:
     time_step
         The time step the run took, s (half the car's default where the default
         diverged; :func:`simulate`).
-    normal, a, b, xi, eta, phi, fx, fy, mz, wheel_y, radius, angle
+    normal_force, a, b, xi, eta, phi, fx, fy, mz, wheel_y, radius, angle
         Per sample, wheel and contact slot (shape (n, wheels, 2)): normal force (N),
         contact semi-axes along and across the rolling direction (m), creepages
         (longitudinal, lateral, spin 1/m), creep forces on the wheel in the contact frame
@@ -423,7 +423,7 @@ class VehicleResult:
     position: FloatArray
     speed: float
     time_step: float
-    normal: FloatArray
+    normal_force: FloatArray
     a: FloatArray
     b: FloatArray
     xi: FloatArray
@@ -486,9 +486,9 @@ def simulate(
     dt: float | None = None,
     output_rate: float = DEFAULT_OUTPUT_RATE,
     start: float = 0.0,
-    mu: float = FRICTION,
+    friction: float = FRICTION,
     flange_back: float = geometry.FLANGE_BACK_CRH380A,
-    inclination: float = geometry.INCLINATION_1_40,
+    rail_inclination: float = geometry.INCLINATION_1_40,
     initial_lateral: float = 0.0,
     drive_step: float | None = DRIVE_STEP,
     integrator: str = "rk4",
@@ -519,12 +519,12 @@ def simulate(
         of a ``dt`` given).
     start
         Arc length of the car centre at t = 0, m.
-    mu
+    friction
         Wheel-rail friction coefficient.
     flange_back
         Flange-back spacing of the wheelsets, m: the mounting of the wheel profiles
         (:data:`railwear.geometry.FLANGE_BACK_CRH380A`, the car's, by default).
-    inclination
+    rail_inclination
         Rail inclination, rad (1:40 by default).
     initial_lateral
         Lateral displacement of every wheelset at t = 0, m (for stability runs).
@@ -608,7 +608,7 @@ def simulate(
         "taping_line_offset": geometry.TAPING_LINE_OFFSET,
         "gauge": geometry.GAUGE,
         "gauge_depth": geometry.GAUGE_DEPTH,
-        "inclination": scalar("inclination", inclination),
+        "inclination": scalar("rail_inclination", rail_inclination),
     }
     h = None if drive_step is None else scalar("drive_step", drive_step)
     if h is not None and not (math.isfinite(h) and 0 < h <= step):
@@ -640,7 +640,7 @@ def simulate(
             run_length / v,
             step,
             int(output_every),
-            scalar("mu", mu),
+            scalar("friction", friction),
             TABLE_Y_MAX,
             TABLE_DY,
             QUOTIENT_LIMIT,

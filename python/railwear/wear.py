@@ -241,7 +241,7 @@ def patch_wear(
     *,
     law: Law | None = None,
     hardness: float = HARDNESS,
-    mu: float = DRY_FRICTION,
+    friction: float = DRY_FRICTION,
     shear_modulus: float = STEEL_SHEAR_MODULUS,
     poisson: float = STEEL_POISSON,
     nx: int = DEFAULT_GRID,
@@ -265,7 +265,7 @@ def patch_wear(
         A :class:`JendelMap` (Archard; default :meth:`JendelMap.paper`) or ``"t-gamma"``.
     hardness
         Hardness of the wheel, Pa (default :data:`HARDNESS`, an assumption).
-    mu, shear_modulus, poisson
+    friction, shear_modulus, poisson
         Friction coefficient and combined elastic constants (defaults of
         :mod:`railwear.materials`).
     nx, ny
@@ -309,7 +309,7 @@ def patch_wear(
         eta,
         phi,
         _scalar("speed", speed),
-        _scalar("mu", mu),
+        _scalar("friction", friction),
         _scalar("shear_modulus", shear_modulus),
         _scalar("poisson", poisson),
         _grid_size("nx", nx),
@@ -332,7 +332,7 @@ class ProfileGrid:
     Attributes
     ----------
     s0
-        First point, m (the same coordinate as the contact positions ``wheel_y``).
+        First point, m (the same coordinate as the contact positions ``profile_position``).
     ds
         Spacing, m.
     n
@@ -379,7 +379,7 @@ class WearResult:
         Time-weighted mean contact patch energy over the samples in contact, N (the
         quantity of the paper's Fig. 8); 0 without contact.
     contact_time
-        Time in contact, s (sum of ``dt`` over samples with ``normal > 0``).
+        Time in contact, s (sum of ``dt`` over samples with ``normal_force > 0``).
     off_grid_volume
         Wear volume that fell outside the grid, m**3 (not in ``depth``).
     contacts
@@ -452,13 +452,13 @@ def wheel_lateral_sign(wheels: int) -> FloatArray:
 
 
 def accumulate(
-    normal: ArrayLike,
+    normal_force: ArrayLike,
     a: ArrayLike,
     b: ArrayLike,
     xi: ArrayLike,
     eta: ArrayLike,
     phi: ArrayLike,
-    wheel_y: ArrayLike,
+    profile_position: ArrayLike,
     radius: ArrayLike,
     speed: ArrayLike,
     *,
@@ -467,7 +467,7 @@ def accumulate(
     lateral_sign: ArrayLike = 1.0,
     law: Law | None = None,
     hardness: float = HARDNESS,
-    mu: float = DRY_FRICTION,
+    friction: float = DRY_FRICTION,
     shear_modulus: float = STEEL_SHEAR_MODULUS,
     poisson: float = STEEL_POISSON,
     nx: int = DEFAULT_GRID,
@@ -479,18 +479,19 @@ def accumulate(
 
     The arrays are those :func:`railwear.vehicle.simulate` records (any shape, e.g.
     ``(samples, wheels, 2)``; they broadcast against each other and are flattened).
-    Samples with ``normal == 0`` (no contact) contribute nothing.
+    Samples with ``normal_force == 0`` (no contact) contribute nothing.
 
     Parameters
     ----------
-    normal
+    normal_force
         Normal forces, N (>= 0).
     a, b
         Contact semi-axes along and across the rolling direction, m.
     xi, eta, phi
         Creepages: longitudinal, lateral (dimensionless), spin (rad/m).
-    wheel_y
-        Contact position on the wheel profile, m.
+    profile_position
+        Contact position on the wheel profile in the coordinate of ``grid`` (the cycle
+        uses the arc length along the profile), m.
     radius
         Rolling radius, m.
     speed
@@ -501,11 +502,11 @@ def accumulate(
         The profile grid: a :class:`ProfileGrid` or ``(s0, ds, n)``.
     lateral_sign
         +1 or -1: orientation of the contact frame's y along the profile coordinate
-        (strip ``j`` at ``wheel_y + lateral_sign * y_j``); :func:`wheel_lateral_sign` gives it
-        for vehicle output.
+        (strip ``j`` at ``profile_position + lateral_sign * y_j``);
+        :func:`wheel_lateral_sign` gives it for vehicle output.
     law
         A :class:`JendelMap` (default :meth:`JendelMap.paper`) or ``"t-gamma"``.
-    hardness, mu, shear_modulus, poisson, nx, ny, traction_bound, slip_model
+    hardness, friction, shear_modulus, poisson, nx, ny, traction_bound, slip_model
         As for :func:`patch_wear`.
 
     Returns
@@ -521,14 +522,14 @@ def accumulate(
     """
     g = _profile_grid(grid)
     _, arrs = _arrays(
-        normal=normal,
+        normal_force=normal_force,
         a=a,
         b=b,
         xi=xi,
         eta=eta,
         phi=phi,
         speed=speed,
-        wheel_y=wheel_y,
+        profile_position=profile_position,
         radius=radius,
         dt=dt,
         lateral_sign=lateral_sign,
@@ -536,7 +537,7 @@ def accumulate(
     try:
         depth, totals = _core.wear_accumulate(
             *arrs,
-            _scalar("mu", mu),
+            _scalar("friction", friction),
             _scalar("shear_modulus", shear_modulus),
             _scalar("poisson", poisson),
             _grid_size("nx", nx),
@@ -568,7 +569,7 @@ def accumulate(
 
 
 #: The core's names of the arrays of :func:`accumulate` that this API names differently.
-_ACCUMULATE_NAMES = {"normal_force": "normal", "position": "wheel_y", "duration": "dt"}
+_ACCUMULATE_NAMES = {"position": "profile_position", "duration": "dt"}
 
 
 def _renamed(exc: InvalidArgumentError) -> InvalidArgumentError:

@@ -46,7 +46,7 @@ impl ContactBatch<'_> {
             ("xi", self.xi.len()),
             ("eta", self.eta.len()),
             ("phi", self.phi.len()),
-            ("mu", self.mu.len()),
+            ("friction", self.mu.len()),
         ];
         same_length(n, inputs.iter().chain(outputs))
     }

@@ -277,7 +277,7 @@ impl CreepTable {
         positive("a", a)?;
         positive("b", b)?;
         positive("normal_force", normal_force)?;
-        positive("mu", mu)?;
+        positive("friction", mu)?;
         positive("shear_modulus", shear_modulus)?;
         for (name, v) in [("xi", creep[0]), ("eta", creep[1]), ("phi", creep[2])] {
             finite(name, v)?;

@@ -237,7 +237,7 @@ impl Problem {
         let xi = finite("xi", inp.xi)?;
         let eta = finite("eta", inp.eta)?;
         let phi = finite("phi", inp.phi)?;
-        let mu = positive("mu", inp.mu)?;
+        let mu = positive("friction", inp.mu)?;
         let g = positive("shear_modulus", inp.shear_modulus)?;
         let nu = poisson("poisson", inp.poisson)?;
         let c = coefficients_for_ratio(a / b, nu);

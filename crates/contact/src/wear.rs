@@ -298,7 +298,7 @@ impl WearSettings {
     /// Check every scalar (the grid is re-validated).
     pub fn validate(&self) -> Result<()> {
         positive("hardness", self.hardness)?;
-        positive("mu", self.mu)?;
+        positive("friction", self.mu)?;
         positive("shear_modulus", self.shear_modulus)?;
         poisson("poisson", self.poisson)?;
         Grid::new(self.grid.nx, self.grid.ny)?;

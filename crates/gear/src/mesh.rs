@@ -124,7 +124,7 @@ impl MeshParams {
         let gap = non_negative("backlash_half_gap", backlash_half_gap)?;
         let zeta = non_negative("damping_ratio", damping_ratio)?;
         let me = positive("equivalent_mass", equivalent_mass)?;
-        let mu = non_negative("mu", mu)?;
+        let mu = non_negative("tooth_friction", mu)?;
         let k_mean = gear.mesh_stiffness();
         let cycle = MeshCycle::new(gear);
         let (rb1, rb2) = gear.base_radii();
@@ -557,7 +557,7 @@ mod tests {
             "backlash_half_gap",
             "damping_ratio",
             "equivalent_mass",
-            "mu",
+            "tooth_friction",
         ];
         for (r, n) in bad.into_iter().zip(names) {
             match r {

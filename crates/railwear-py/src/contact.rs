@@ -180,7 +180,7 @@ fn fastsim_many<'py>(
         xi: slice(py, "xi", &xi)?,
         eta: slice(py, "eta", &eta)?,
         phi: slice(py, "phi", &phi)?,
-        mu: slice(py, "mu", &mu)?,
+        mu: slice(py, "friction", &mu)?,
     };
     let n = batch.len();
     let (mut fx, mut fy, mut mz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -227,7 +227,7 @@ fn creep_table_many<'py>(
         xi: slice(py, "xi", &xi)?,
         eta: slice(py, "eta", &eta)?,
         phi: slice(py, "phi", &phi)?,
-        mu: slice(py, "mu", &mu)?,
+        mu: slice(py, "friction", &mu)?,
     };
     let n = batch.len();
     let (mut fx, mut fy, mut mz) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);

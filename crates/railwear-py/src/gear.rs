@@ -106,8 +106,8 @@ fn gear_equivalent_mass(
 
 /// Names of the columns returned by [`gear_mesh_force`], in order.
 const MESH_COLUMNS: [&str; 11] = [
-    "normal",
-    "friction",
+    "normal_force",
+    "friction_force",
     "stiffness",
     "stiffness_slope",
     "torque_pinion",

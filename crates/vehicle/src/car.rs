@@ -496,7 +496,7 @@ impl CarModel {
         crate::positive("track mass", spec.track.mass)?;
         crate::positive("track stiffness", spec.track.stiffness)?;
         crate::non_negative("track damping", spec.track.damping)?;
-        crate::positive("mu", law.mu)?;
+        crate::positive("friction", law.mu)?;
         crate::positive("shear_modulus", law.shear_modulus)?;
         let mut dof_start = Vec::with_capacity(spec.bodies.len());
         let mut n_dof = 0;

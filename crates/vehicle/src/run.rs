@@ -6,8 +6,21 @@ use crate::{Rk4, System, VehicleError};
 
 /// Quantities recorded per wheel and contact at every output sample.
 pub const CONTACT_FIELDS: [&str; 15] = [
-    "normal", "a", "b", "xi", "eta", "phi", "fx", "fy", "mz", "wheel_y", "radius", "angle",
-    "track_fx", "track_fy", "track_fz",
+    "normal_force",
+    "a",
+    "b",
+    "xi",
+    "eta",
+    "phi",
+    "fx",
+    "fy",
+    "mz",
+    "wheel_y",
+    "radius",
+    "angle",
+    "track_fx",
+    "track_fy",
+    "track_fz",
 ];
 
 /// Quantities recorded per drive (motor car) at every output sample.
