@@ -2,7 +2,7 @@
 
 import pytest
 
-from railwear import track, vehicle
+from railwear import config, track, vehicle
 
 
 @pytest.fixture(scope="module")
@@ -35,11 +35,11 @@ def test_motor_car_tangent_with_irregularities(benchmark, irregularities):
 @pytest.fixture(scope="module")
 def as_the_cycle_runs():
     """The default cycle's R 7000 m case, its wheel and rail."""
-    from railwear import cycle, profiles
+    from railwear import profiles
 
-    cfg = cycle.CycleConfig.paper()
-    case = next(c for c in cycle._cases(cfg) if c.name == "R7000")
-    return cfg, case, profiles.load(cfg.wheel_profile), profiles.load(cfg.rail_profile)
+    cfg = config.Cycle.paper()
+    case = next(c for c in cfg.cases() if c.name == "R7000")
+    return cfg, case, profiles.load(cfg.wheel_profile), profiles.load(cfg.track.rail_profile)
 
 
 @pytest.mark.parametrize("kind", ["motor", "unpowered"])

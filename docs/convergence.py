@@ -34,7 +34,7 @@ import time
 
 import numpy as np
 
-from railwear import cycle, profiles, results, vehicle
+from railwear import config, cycle, profiles, results, vehicle
 from railwear.errors import RailwearError
 
 GEAR = ("mesh_force_std", "dte_std", "stress_std", "stress_max")
@@ -59,13 +59,11 @@ _SIMULATE = vehicle.simulate
 
 def car_step(dts: list[float], kind: str | None) -> None:
     """Print the first step's results at each car step against the first."""
-    first: dict[str, cycle.StepResult] = {}
+    first: dict[str, results.StepResult] = {}
     cars = ("motor", "unpowered") if kind is None else (kind,)
     for dt in dts:
         _with_dt(dt, kind)
-        r = cycle.run_cycle(
-            cycle.CycleConfig(total_distance=1500e3, cars=cars), None, progress=False
-        )
+        r = cycle.run_cycle(config.Cycle(total_distance=1500e3, cars=cars), None, progress=False)
         for car in r.config.cars:
             s = r.steps[car][0]
             ref = first.setdefault(car, s)
@@ -89,9 +87,9 @@ def statistics(kind: str, dts: list[float]) -> None:
     Against the first step: wheel-load and lateral-force standard deviations, mean
     creepages, wheelset lateral displacement (the worst wheel or wheelset of each).
     """
-    cfg = cycle.CycleConfig()
-    case = next(c for c in cycle._cases(cfg) if c.name == "R7000")
-    wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.rail_profile)
+    cfg = config.Cycle()
+    case = next(c for c in cfg.cases() if c.name == "R7000")
+    wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.track.rail_profile)
     first: dict[str, np.ndarray] = {}
     for dt in dts:
         _with_dt(dt)
@@ -121,12 +119,12 @@ def stability(car: str, path: str, dts: list[float]) -> None:
         "new": profiles.load("LMA"),
         "worn": profiles.Profile(d["y"][ok], z[ok], "wheel", "worn"),
     }
-    cfg = cycle.CycleConfig()
+    cfg = config.Cycle()
     rail = profiles.load("60E1")
     for dt in dts:
         _with_dt(dt)
         for name, wheel in wheels.items():
-            for case in cycle._cases(cfg):
+            for case in cfg.cases():
                 try:
                     cycle.simulate_case(cfg, vehicle.Car.preset(car), case, wheel, rail)
                     verdict = "runs"
@@ -146,11 +144,13 @@ def full_cycle(
     """Run a full cycle with the step rule, sampling rate, cars and car step given."""
     if dt is not None:
         _with_dt(dt, kind)
-    cfg = cycle.CycleConfig(
-        step_distance=step_km * 1e3,
-        max_step_depth=None if max_step_um is None else max_step_um * 1e-6,
-        output_rate=rate,
+    cfg = config.Cycle(
         cars=("motor", "unpowered") if kind is None else (kind,),
+        numerics=config.Numerics(
+            step_distance=step_km * 1e3,
+            max_step_depth=None if max_step_um is None else max_step_um * 1e-6,
+            output_rate=rate,
+        ),
     )
     t = time.perf_counter()
     r = cycle.run_cycle(cfg, out)

@@ -23,9 +23,9 @@ from dataclasses import replace
 
 import numpy as np
 
-from railwear import cycle, geometry, profiles, results, track, vehicle
+from railwear import config, cycle, geometry, profiles, results, track, vehicle
 
-CFG = cycle.CycleConfig()
+CFG = config.Cycle()
 
 
 def worn_wheel(path: str, car: str) -> profiles.Profile:
@@ -41,13 +41,13 @@ def worn_wheel(path: str, car: str) -> profiles.Profile:
 def first_step() -> None:
     """Print the first step's largest depth with parts of the excitation off."""
     no_traction = {"motor": {"running_resistance_300": 1.0}}
-    base = replace(CFG, total_distance=CFG.step_distance)
+    base = replace(CFG, total_distance=CFG.numerics.step_distance)
     variants = {
         "default": base,
         "motor car without traction": replace(base, cars=("motor",), car_parameters=no_traction),
-        "without irregularities": replace(base, irregularity_scale=0.0),
-        "motor car without either": replace(
-            base, cars=("motor",), irregularity_scale=0.0, car_parameters=no_traction
+        "without irregularities": base.updated({"track.irregularity_scale": 0.0}),
+        "motor car without either": base.updated(
+            {"cars": ("motor",), "track.irregularity_scale": 0.0, "car_parameters": no_traction}
         ),
     }
     print("1. The first step's largest depth (um):")
@@ -58,18 +58,18 @@ def first_step() -> None:
 
 
 def _drive(wheel: profiles.Profile, case: track.TrackCase, scale: float) -> vehicle.VehicleResult:
-    spectrum = cycle._SPECTRA[CFG.spectrum]()
-    irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=CFG.seed)
+    spectrum = config.SPECTRA[CFG.track.spectrum]()
+    irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=CFG.track.seed)
     return vehicle.simulate(
         vehicle.Car.preset("motor"),
         case,
         wheel,
-        profiles.load(CFG.rail_profile),
+        profiles.load(CFG.track.rail_profile),
         speed=CFG.speed,
         irregularities=irr.scaled(scale),
         output_rate=500.0,
         flange_back=CFG.flange_back,
-        drive_step=CFG.drive_step,
+        drive_step=CFG.numerics.drive_step,
     )
 
 
@@ -81,7 +81,7 @@ def gear(path: str) -> None:
         ("new", profiles.load(CFG.wheel_profile)),
         ("worn", worn_wheel(path, "motor")),
     ):
-        for scale in (CFG.irregularity_scale, 0.0):
+        for scale in (CFG.track.irregularity_scale, 0.0):
             r = _drive(wheel, tangent, scale)
             keep = r.position > vehicle.Car.preset("motor").lead + vehicle.IRREGULARITY_FADE
             g = r.gear_statistics
@@ -95,12 +95,12 @@ def gear(path: str) -> None:
 def r3000(path: str) -> None:
     """Print the leading wheelset's creep work on the R 3000 m curve, new and worn."""
     print("3. R 3000 m, motor car, leading wheelset on the curve (N per wheelset)")
-    case = cycle._cases(CFG)[0]
+    case = CFG.cases()[0]
     for name, wheel in (
         ("new", profiles.load(CFG.wheel_profile)),
         ("worn", worn_wheel(path, "motor")),
     ):
-        r = _drive(wheel, case, CFG.irregularity_scale)
+        r = _drive(wheel, case, CFG.track.irregularity_scale)
         curve = r.position > case.tangent_length + case.transition_length + 50.0
         lead = slice(0, 2)
         parts = [
@@ -109,7 +109,7 @@ def r3000(path: str) -> None:
         ]
         y = r.wheelset_lateral()[curve][:, 0].mean()
         t = geometry.contact_table(
-            wheel, profiles.load(CFG.rail_profile), flange_back=CFG.flange_back
+            wheel, profiles.load(CFG.track.rail_profile), flange_back=CFG.flange_back
         )
         drr = np.interp(y, t.y, t.rolling_radius_difference)
         print(
@@ -131,7 +131,9 @@ def _ripple(depth: np.ndarray, ds: float) -> np.ndarray:
 def _contact_density(grid: np.ndarray) -> np.ndarray:
     """Return where the new profile pair's rigid contact dwells on the wheel (per cell)."""
     wheel = profiles.load(CFG.wheel_profile)
-    t = geometry.contact_table(wheel, profiles.load(CFG.rail_profile), flange_back=CFG.flange_back)
+    t = geometry.contact_table(
+        wheel, profiles.load(CFG.track.rail_profile), flange_back=CFG.flange_back
+    )
     s = np.interp(t.primary.wheel_y[:, 0], wheel.y, wheel.arc_length)
     ds = grid[1] - grid[0]
     counts, _ = np.histogram(s, bins=np.append(grid, grid[-1] + ds) - ds / 2)
@@ -153,9 +155,11 @@ def ripple(path: str) -> None:
                 f"   {car}, {d['mileage'][i][step] / 1e6:.0f}e3 km: rms {rip.std() * 1e6:.1f} um, "
                 f"range {np.ptp(rip) * 1e6:.1f} um on a depth of {depth.max() * 1e6:.0f} um"
             )
-    one = replace(CFG, total_distance=CFG.step_distance)
+    one = replace(CFG, total_distance=CFG.numerics.step_distance)
     seeds = (1, 2, 3)
-    steps = {k: cycle.run_cycle(replace(one, seed=k), None, progress=False) for k in seeds}
+    steps = {
+        k: cycle.run_cycle(one.updated({"track.seed": k}), None, progress=False) for k in seeds
+    }
     density = _contact_density(s)
     for car in CFG.cars:
         depths = [steps[k].steps[car][0].depth for k in seeds]

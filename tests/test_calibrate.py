@@ -6,12 +6,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from railwear import calibrate, cycle, profiles, wear
+from railwear import calibrate, config, cycle, profiles, results, wear
 from railwear.__main__ import main
 from railwear.errors import InvalidArgumentError, ProfileError
 
 # Both cars, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m.
-TWO_CARS = cycle.CycleConfig(total_distance=2 * 1500e3, case_length=200.0)
+TWO_CARS = config.Cycle(total_distance=2 * 1500e3, numerics=config.Numerics(case_length=200.0))
 
 
 @pytest.fixture(scope="module")
@@ -22,22 +22,27 @@ def run(tmp_path_factory):
     return r, out
 
 
-def _max_depth(r: cycle.CycleResult, car: str) -> np.ndarray:
+def _max_depth(r: results.CycleResult, car: str) -> np.ndarray:
     # The law's depth as published: the run's own (field) wear scale taken out.
-    return r.total_depth(car).max(axis=1) / r.config.wear_scale
+    return r.total_depth(car).max(axis=1) / r.config.wear.scale
 
 
 def test_the_wear_scale_and_the_hardness_scale_the_first_step_exactly():
     # Archard is linear in K and the first step's contacts do not depend on it; where no
     # contact reaches the map's K1 region (p > 0.8 H) the depth goes as 1/H.
-    one = cycle.CycleConfig(
-        cars=("unpowered",), total_distance=1500e3, case_length=200.0, wear_scale=1.0
+    one = config.Cycle(
+        cars=("unpowered",),
+        total_distance=1500e3,
+        numerics=config.Numerics(case_length=200.0),
+        wear=config.WearModel(scale=1.0),
     )
     with ThreadPoolExecutor(2) as pool:
         base = cycle.run_cycle(one, None, executor=pool, progress=False)
-        half = cycle.run_cycle(replace(one, wear_scale=0.5), None, executor=pool, progress=False)
+        half = cycle.run_cycle(
+            one.updated({"wear.scale": 0.5}), None, executor=pool, progress=False
+        )
         hard = cycle.run_cycle(
-            replace(one, hardness=2 * wear.HARDNESS), None, executor=pool, progress=False
+            one.updated({"wear.hardness": 2 * wear.HARDNESS}), None, executor=pool, progress=False
         )
     d = base.total_depth("unpowered")[0]
     np.testing.assert_allclose(half.total_depth("unpowered")[0], 0.5 * d, rtol=1e-12, atol=0)

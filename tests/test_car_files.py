@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from railwear import cycle, geometry, track, vehicle
+from railwear import config, cycle, geometry, track, vehicle
 from railwear.errors import CarFileError, InvalidArgumentError
 
 DATA = Path(__file__).parent / "data"
@@ -16,7 +16,7 @@ DATA = Path(__file__).parent / "data"
 def test_preset_files_reproduce_the_former_cars_cycle_bit_for_bit() -> None:
     # Reference: the same cycle computed when the cars were Rust code (tests/data/README.md).
     ref = np.load(DATA / "preset_cycle_golden.npz")
-    cfg = cycle.CycleConfig(total_distance=2 * 1500e3, case_length=400.0)
+    cfg = config.Cycle(total_distance=2 * 1500e3, numerics=config.Numerics(case_length=400.0))
     res = cycle.run_cycle(cfg, progress=False, workers=2)
     for car in ("motor", "unpowered"):
         assert np.array_equal(res.profiles[car][-1].y, ref[f"{car}_y"])
@@ -127,13 +127,15 @@ def test_unreadable_files_and_bad_overrides(tmp_path: Path) -> None:
 
 def test_a_car_file_runs_in_the_cycle(tmp_path: Path) -> None:
     path = vehicle.Car.preset("unpowered", {"primary_kz": 1.3e6}).to_file(tmp_path / "mine.toml")
-    cfg = cycle.CycleConfig(cars=(str(path),), total_distance=1500e3, case_length=300.0)
+    cfg = config.Cycle(
+        cars=(str(path),), total_distance=1500e3, numerics=config.Numerics(case_length=300.0)
+    )
     cfg.validate()
     res = cycle.run_cycle(cfg, progress=False, workers=2)
     steps = res.steps[str(path)]
     assert len(steps) == 1 and steps[0].depth.max() > 0
     with pytest.raises(InvalidArgumentError, match="cars"):
-        cycle.CycleConfig(cars=(str(tmp_path / "nothing.toml"),)).validate()
+        config.Cycle(cars=(str(tmp_path / "nothing.toml"),)).validate()
 
 
 MANCHESTER = Path(__file__).parent.parent / "examples" / "cars" / "manchester-vehicle-1.toml"
@@ -161,12 +163,12 @@ def test_the_manchester_vehicle_of_another_topology_runs_a_curve() -> None:
 
 
 def test_the_manchester_vehicle_runs_a_cycle() -> None:
-    cfg = cycle.CycleConfig(
+    cfg = config.Cycle(
         cars=(str(MANCHESTER),),
         speed=160 / 3.6,
         flange_back=geometry.FLANGE_BACK_S1002,
         total_distance=1500e3,
-        case_length=300.0,
+        numerics=config.Numerics(case_length=300.0),
     )
     res = cycle.run_cycle(cfg, progress=False, workers=2)
     depth = res.steps[str(MANCHESTER)][0].depth

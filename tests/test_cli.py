@@ -2,6 +2,7 @@
 nothing left behind, no traceback; the help reads as plain text."""
 
 import io
+import json
 import os
 import signal
 import subprocess
@@ -12,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from railwear import __main__ as cli
-from railwear import cycle
+from railwear import config, store
 from railwear.__main__ import main
 from railwear.progress import LOG_STEPS, ProgressBar
 
@@ -96,9 +97,9 @@ def test_out_naming_a_file_is_refused(tmp_path, capsys):
 
 
 def test_a_corrupt_checkpoint_names_the_folder_without_numpy_advice(tmp_path, capsys):
-    where = tmp_path / cycle.CHECKPOINT
+    where = tmp_path / store.CHECKPOINT
     where.mkdir()
-    (where / "config.json").write_text(cycle._config_json(cycle.CycleConfig.quick()))
+    (where / "config.json").write_text(json.dumps(config.Cycle.quick().to_dict()))
     (where / "step-00001.npz").write_bytes(b"not a checkpoint")
     assert main(["cycle", "--quick", "--out", str(tmp_path)]) == 2
     line = one_error_line(capsys, "step-00001.npz")
@@ -106,9 +107,9 @@ def test_a_corrupt_checkpoint_names_the_folder_without_numpy_advice(tmp_path, ca
 
 
 def test_a_checkpoint_of_another_cycle_or_version_is_refused(tmp_path, capsys):
-    where = tmp_path / cycle.CHECKPOINT
+    where = tmp_path / store.CHECKPOINT
     where.mkdir()
-    (where / "config.json").write_text(cycle._config_json(cycle.CycleConfig.paper()))
+    (where / "config.json").write_text(json.dumps(config.Cycle.paper().to_dict()))
     assert main(["cycle", "--quick", "--out", str(tmp_path)]) == 2
     one_error_line(capsys, "another configuration", "--out")
     (tmp_path / "checkpoint.npz").write_bytes(b"old")
@@ -181,8 +182,8 @@ def test_ctrl_c_after_a_step_says_where_it_resumes(tmp_path):
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130
     assert "Traceback" not in seen + err + out
-    assert "resumes" in err and cycle.CHECKPOINT in err
-    assert cycle.checkpoint_steps(tmp_path / "o") >= 1
+    assert "resumes" in err and store.CHECKPOINT in err
+    assert store.Store(tmp_path / "o").steps() >= 1
 
 
 class _Tty(io.StringIO):

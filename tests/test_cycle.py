@@ -9,11 +9,13 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from railwear import cycle, results, track
+from railwear import config, cycle, results, store, track
 from railwear.errors import InvalidArgumentError
 
 # One car, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m.
-SMALL = cycle.CycleConfig(cars=("unpowered",), total_distance=2 * 1500e3, case_length=200.0)
+SMALL = config.Cycle(
+    cars=("unpowered",), total_distance=2 * 1500e3, numerics=config.Numerics(case_length=200.0)
+)
 
 
 @pytest.fixture(scope="module")
@@ -44,7 +46,7 @@ def test_results_file_holds_the_cycle(uninterrupted):
     assert len(f["cases"]) == 6
     np.testing.assert_allclose(f["wear_depth"][0, 1:], r.total_depth("unpowered"))
     np.testing.assert_allclose(f["mileage"][0], r.mileage["unpowered"])
-    assert f["configuration"]["step_distance"] == SMALL.step_distance
+    assert f["configuration"]["numerics"]["step_distance"] == SMALL.numerics.step_distance
     assert "railwear" in f["software"]
     assert np.isfinite(f["contact_energy"][0, 1:]).all()
     assert f["car_parameters"]["unpowered"]["carbody_mass"] == 43_862.5
@@ -64,14 +66,14 @@ def test_resume_after_an_interruption_equals_the_uninterrupted_run(uninterrupted
 def test_resume_after_a_kill(uninterrupted, tmp_path):
     full, _ = uninterrupted
     script = (
-        "from railwear import cycle\n"
-        f"cfg = cycle.CycleConfig(cars=('unpowered',), total_distance={SMALL.total_distance},"
-        f" case_length={SMALL.case_length})\n"
+        "from railwear import config, cycle\n"
+        f"cfg = config.Cycle(cars=('unpowered',), total_distance={SMALL.total_distance},"
+        f" numerics=config.Numerics(case_length={SMALL.numerics.case_length}))\n"
         f"cycle.run_cycle(cfg, r'{tmp_path}', progress=False)\n"
     )
     proc = subprocess.Popen([sys.executable, "-c", script])
     deadline = time.monotonic() + 300
-    while cycle.checkpoint_steps(tmp_path) < 1:
+    while store.Store(tmp_path).steps() < 1:
         assert proc.poll() is None, "the run ended before its first checkpoint"
         assert time.monotonic() < deadline
         time.sleep(0.2)
@@ -85,8 +87,9 @@ def test_resume_after_a_kill(uninterrupted, tmp_path):
 def test_a_depth_limited_step_keeps_both_cars_at_one_mileage():
     # Steps of at most 6000 km, cut so that the faster-wearing car's deepest point wears
     # 10 um a step: both cars take the same, shorter steps.
-    cfg = cycle.CycleConfig(
-        total_distance=6000e3, step_distance=6000e3, max_step_depth=10e-6, case_length=200.0
+    cfg = config.Cycle(
+        total_distance=6000e3,
+        numerics=config.Numerics(step_distance=6000e3, max_step_depth=10e-6, case_length=200.0),
     )
     r = cycle.run_cycle(cfg, progress=False, max_new_steps=2)
     assert r.mileage["motor"] == r.mileage["unpowered"]
@@ -102,13 +105,13 @@ def test_a_depth_limited_step_keeps_both_cars_at_one_mileage():
 def test_the_checkpoint_appends_each_step_and_never_rewrites_one(tmp_path):
     with ThreadPoolExecutor(2) as pool:
         cycle.run_cycle(SMALL, tmp_path, executor=pool, progress=False, max_new_steps=1)
-        first = tmp_path / cycle.CHECKPOINT / "step-00001.npz"
+        first = tmp_path / store.CHECKPOINT / "step-00001.npz"
         stamp = first.stat()
         partial = results.read(tmp_path / "cycle.nc")
         assert partial["stopped"].startswith("incomplete: 1500 of 3000 km")
         r = cycle.run_cycle(SMALL, tmp_path, executor=pool, progress=False)
     assert r.status == "completed"
-    assert sorted(p.name for p in (tmp_path / cycle.CHECKPOINT).iterdir()) == [
+    assert sorted(p.name for p in (tmp_path / store.CHECKPOINT).iterdir()) == [
         "config.json",
         "step-00001.npz",
         "step-00002.npz",
@@ -149,7 +152,9 @@ def test_the_results_file_opens_in_xarray_by_car_and_case(uninterrupted):
 
 def test_a_checkpoint_of_another_configuration_is_refused(uninterrupted):
     _, out = uninterrupted
-    other = cycle.CycleConfig(cars=("unpowered",), total_distance=3 * 1500e3, case_length=200.0)
+    other = config.Cycle(
+        cars=("unpowered",), total_distance=3 * 1500e3, numerics=config.Numerics(case_length=200.0)
+    )
     with pytest.raises(InvalidArgumentError) as info:
         cycle.run_cycle(other, out, executor=ThreadPoolExecutor(1), progress=False)
     assert info.value.argument == "out"
@@ -157,20 +162,23 @@ def test_a_checkpoint_of_another_configuration_is_refused(uninterrupted):
 
 def test_bad_configuration_names_the_field():
     for bad, name in [
-        (cycle.CycleConfig(step_distance=-1.0), "step_distance"),
-        (cycle.CycleConfig(max_step_depth=0.04), "max_step_depth"),
-        (cycle.CycleConfig(max_step_depth=-1e-6), "max_step_depth"),
-        (cycle.CycleConfig(cars=("tram",)), "cars"),
-        (cycle.CycleConfig(spectrum="moon"), "spectrum"),
-        (cycle.CycleConfig(wear_map="guess"), "wear_map"),
-        (cycle.CycleConfig(irregularity_scale=-1.0), "irregularity_scale"),
-        (cycle.CycleConfig(irregularity_scale=float("nan")), "irregularity_scale"),
-        (cycle.CycleConfig(friction=0.0), "friction"),
-        (cycle.CycleConfig(wear_law="guess"), "wear_law"),
-        (cycle.CycleConfig(car_parameters={"motor": {"yaw_damper": 1.0}}), "car_parameters"),
-        (cycle.CycleConfig(car_parameters={"motor": {"wheel_radius": -1.0}}), "car_parameters"),
-        (cycle.CycleConfig(car_parameters={"tram": {}}), "car_parameters"),
-        (cycle.CycleConfig(car_parameters={"motor": 3.0}), "car_parameters"),  # type: ignore[dict-item]
+        (config.Cycle(numerics=config.Numerics(step_distance=-1.0)), "numerics.step_distance"),
+        (config.Cycle(numerics=config.Numerics(max_step_depth=0.04)), "numerics.max_step_depth"),
+        (config.Cycle(numerics=config.Numerics(max_step_depth=-1e-6)), "numerics.max_step_depth"),
+        (config.Cycle(cars=("tram",)), "cars"),
+        (config.Cycle(track=config.Track(spectrum="moon")), "track.spectrum"),
+        (config.Cycle(wear=config.WearModel(coefficients="guess")), "wear.coefficients"),
+        (config.Cycle(track=config.Track(irregularity_scale=-1.0)), "track.irregularity_scale"),
+        (
+            config.Cycle(track=config.Track(irregularity_scale=float("nan"))),
+            "track.irregularity_scale",
+        ),
+        (config.Cycle(track=config.Track(friction=0.0)), "track.friction"),
+        (config.Cycle(wear=config.WearModel(law="guess")), "wear.law"),
+        (config.Cycle(car_parameters={"motor": {"yaw_damper": 1.0}}), "car_parameters"),
+        (config.Cycle(car_parameters={"motor": {"wheel_radius": -1.0}}), "car_parameters"),
+        (config.Cycle(car_parameters={"tram": {}}), "car_parameters"),
+        (config.Cycle(car_parameters={"motor": 3.0}), "car_parameters"),  # type: ignore[dict-item]
     ]:
         with pytest.raises(InvalidArgumentError) as info:
             bad.validate()
@@ -192,8 +200,11 @@ def test_first_step_band_equals_a_run_with_the_bound_coefficients(uninterrupted)
     r, _ = uninterrupted
     with ThreadPoolExecutor(2) as pool:
         for i, name in enumerate(("lower", "upper")):
-            cfg = cycle.CycleConfig(
-                cars=("unpowered",), total_distance=1500e3, case_length=200.0, wear_map=name
+            cfg = config.Cycle(
+                cars=("unpowered",),
+                total_distance=1500e3,
+                numerics=config.Numerics(case_length=200.0),
+                wear=config.WearModel(coefficients=name),
             )
             other = cycle.run_cycle(cfg, None, executor=pool, progress=False)
             np.testing.assert_allclose(
@@ -204,7 +215,7 @@ def test_first_step_band_equals_a_run_with_the_bound_coefficients(uninterrupted)
 def test_the_motor_car_wears_deeper_than_the_unpowered_car():
     # The paper's preset on cases cut to 400 m, one step: the traction creepage adds to
     # the curving and irregularity creepages of the motor car (paper Sec. 3.1).
-    cfg = cycle.CycleConfig(total_distance=1500e3, case_length=400.0)
+    cfg = config.Cycle(total_distance=1500e3, numerics=config.Numerics(case_length=400.0))
     with ThreadPoolExecutor(2) as pool:
         r = cycle.run_cycle(cfg, None, executor=pool, progress=False)
     motor, unpowered = (float(r.total_depth(c)[-1].max()) for c in ("motor", "unpowered"))
@@ -218,8 +229,11 @@ def test_the_motor_car_wears_deeper_than_the_unpowered_car():
 
 
 def test_the_t_gamma_law_runs_the_cycle_without_a_band(tmp_path):
-    cfg = cycle.CycleConfig(
-        cars=("unpowered",), total_distance=1500e3, case_length=200.0, wear_law="t-gamma"
+    cfg = config.Cycle(
+        cars=("unpowered",),
+        total_distance=1500e3,
+        numerics=config.Numerics(case_length=200.0),
+        wear=config.WearModel(law="t-gamma"),
     )
     with ThreadPoolExecutor(2) as pool:
         r = cycle.run_cycle(cfg, tmp_path, executor=pool, progress=False)
@@ -234,12 +248,11 @@ def test_a_cycle_stops_with_a_report_when_the_flange_leaves_its_limits():
     # Jendel's coefficients as published wear the tread about 40 times faster than the
     # field calibration; in steps of 100,000 km the tread sinks by centimetres and the
     # flange height passes EN 15313's 36 mm.
-    cfg = cycle.CycleConfig(
+    cfg = config.Cycle(
         cars=("unpowered",),
         total_distance=1e9,
-        step_distance=1e8,
-        case_length=200.0,
-        wear_scale=1.0,
+        numerics=config.Numerics(step_distance=1e8, case_length=200.0),
+        wear=config.WearModel(scale=1.0),
     )
     with ThreadPoolExecutor(2) as pool:
         r = cycle.run_cycle(cfg, None, executor=pool, progress=False)
@@ -255,10 +268,10 @@ def test_an_unguarded_script_runs_and_a_spawned_pool_says_why_it_fails(tmp_path)
     head = (
         "import multiprocessing\n"
         "from concurrent.futures import ProcessPoolExecutor\n"
-        "from railwear import cycle\n"
+        "from railwear import config, cycle\n"
         "from railwear.errors import WorkerError\n"
-        "cfg = cycle.CycleConfig(cars=('unpowered',), total_distance=1500e3,"
-        " case_length=200.0)\n"
+        "cfg = config.Cycle(cars=('unpowered',), total_distance=1500e3,"
+        " numerics=config.Numerics(case_length=200.0))\n"
     )
     runs = {
         "threads": "r = cycle.run_cycle(cfg, None, progress=False)\nprint(r.status)\n",
@@ -304,8 +317,8 @@ def test_the_irregularity_level_gives_the_papers_tangent_creep_forces():
     # dynamics (within 15 %; measured 14.0 kN, +6 %).
     from railwear import profiles, track, vehicle
 
-    cfg = cycle.CycleConfig()
-    irr = track.generate_irregularities(track.china_ballastless(), 2200.0, seed=cfg.seed)
+    cfg = config.Cycle()
+    irr = track.generate_irregularities(track.china_ballastless(), 2200.0, seed=cfg.track.seed)
     largest = {}
     for car in ("unpowered", "motor"):
         model = vehicle.Car.preset(car)
@@ -313,12 +326,12 @@ def test_the_irregularity_level_gives_the_papers_tangent_creep_forces():
             model,
             track.TrackCase.tangent(2000.0),
             profiles.load(cfg.wheel_profile),
-            profiles.load(cfg.rail_profile),
+            profiles.load(cfg.track.rail_profile),
             speed=cfg.speed,
-            irregularities=irr.scaled(cfg.irregularity_scale),
+            irregularities=irr.scaled(cfg.track.irregularity_scale),
             output_rate=500.0,
             flange_back=cfg.flange_back,
-            drive_step=cfg.drive_step,
+            drive_step=cfg.numerics.drive_step,
         )
         keep = r.position > model.lead + vehicle.IRREGULARITY_FADE
         largest[car] = np.abs(r.fx[keep].sum(axis=2)).max()
@@ -337,19 +350,21 @@ def test_profiles_from_files_run_as_the_built_ins_and_bad_ones_are_named(tmp_pat
     one = replace(SMALL, total_distance=1500e3)
     wheel, rail = tmp_path / "wheel.csv", tmp_path / "rail.csv"
     profiles.write(profiles.load(one.wheel_profile), wheel)
-    profiles.write(profiles.load(one.rail_profile), rail)
+    profiles.write(profiles.load(one.track.rail_profile), rail)
     with ThreadPoolExecutor(2) as pool:
         a = cycle.run_cycle(one, None, executor=pool, progress=False)
-        files = replace(one, wheel_profile=str(wheel), rail_profile=str(rail))
+        files = one.updated({"wheel_profile": str(wheel), "track.rail_profile": str(rail)})
         b = cycle.run_cycle(files, None, executor=pool, progress=False)
     np.testing.assert_array_equal(a.total_depth("unpowered"), b.total_depth("unpowered"))
     with pytest.raises(InvalidArgumentError, match="wheel_profile") as info:
         cycle.run_cycle(replace(one, wheel_profile=str(rail)), None, progress=False)
     assert info.value.argument == "wheel_profile"
     with pytest.raises(ProfileError, match="rail_profile.*missing.ban"):
-        cycle.run_cycle(replace(one, rail_profile=str(tmp_path / "missing.ban")), progress=False)
+        cycle.run_cycle(
+            one.updated({"track.rail_profile": str(tmp_path / "missing.ban")}), progress=False
+        )
     with pytest.raises(InvalidArgumentError, match="rail_inclination"):
-        cycle.run_cycle(replace(one, rail_inclination=-0.1), progress=False)
+        cycle.run_cycle(one.updated({"track.rail_inclination": -0.1}), progress=False)
 
 
 # -- lines as data --------------------------------------------------------------------
@@ -361,10 +376,10 @@ PAPER_TOML = "[tangent]\nshare = 0.719\n" + "".join(
 
 
 def test_the_default_line_is_the_papers_cases_and_rate_bit_for_bit():
-    assert cycle._cases(cycle.CycleConfig()) == track.paper_cases()
-    assert cycle._cases(cycle.CycleConfig(line="paper")) == track.paper_cases()
+    assert config.Cycle().cases() == track.paper_cases()
+    assert config.Cycle(line="paper").cases() == track.paper_cases()
     # Quick runs: shortened as before lines were data (transitions plus 100 m at least).
-    for c, p in zip(cycle._cases(cycle.CycleConfig.quick()), track.paper_cases(), strict=True):
+    for c, p in zip(config.Cycle.quick().cases(), track.paper_cases(), strict=True):
         length = max(400.0, p.transition_length + 100.0)
         assert c == (p.shortened(length) if p.length > length else p)
     rng = np.random.default_rng(2)
@@ -377,7 +392,7 @@ def test_the_default_line_is_the_papers_cases_and_rate_bit_for_bit():
         }
         for _ in range(6)
     ]
-    line = cycle._line(cycle.CycleConfig())
+    line = config.Cycle().line_data()
     for pre in ("", "regions_"):
         tangent = np.mean([np.asarray(o[pre + "tangent_per_m"]) for o in outs], axis=0)
         pairs = zip(track.paper_cases(), outs, strict=True)
@@ -413,12 +428,12 @@ def test_a_user_line_and_a_measured_irregularity_record_run_a_short_cycle(tmp_pa
     spectrum = track.china_ballastless()
     gen = track.generate_irregularities(spectrum, 1000.0, seed=4).scaled(2.07)
     record = measured.write_irregularities(tmp_path / "record.csv", gen)
-    cfg = cycle.CycleConfig(
+    cfg = config.Cycle(
         cars=("unpowered",),
         total_distance=1500e3,
-        case_length=200.0,
         line=str(line),
-        irregularity_record=str(record),
+        numerics=config.Numerics(case_length=200.0),
+        track=config.Track(irregularity_record=str(record)),
     )
     with ThreadPoolExecutor(2) as pool:
         r = cycle.run_cycle(cfg, tmp_path / "out", executor=pool, progress=False)
@@ -436,7 +451,7 @@ def test_a_user_line_and_a_measured_irregularity_record_run_a_short_cycle(tmp_pa
     def catch(car, case, *args, irregularities=None, **kwargs):
         seen["irr"] = irregularities
 
-    case = cycle._cases(cfg)[1]
+    case = cfg.cases()[1]
     monkeypatch.setattr(vehicle, "simulate", catch)
     cycle.simulate_case(cfg, None, case, None, None)
     s = np.arange(-22.0, case.length + 22.0, 0.1)
@@ -456,14 +471,16 @@ def test_a_measured_geometry_is_the_track_it_records(tmp_path):
     # sine and arcsine), so the run is the same to rounding.
     from railwear import measured, profiles, vehicle
 
-    cfg = cycle.CycleConfig(cars=("unpowered",), total_distance=1500e3, case_length=200.0)
-    design = cycle._cases(cfg)[1]
+    cfg = config.Cycle(
+        cars=("unpowered",), total_distance=1500e3, numerics=config.Numerics(case_length=200.0)
+    )
+    design = cfg.cases()[1]
     s = np.arange(0.0, design.length + 1e-9, 0.5)
     g = design.sample(s)
     m = measured.MeasuredCase.from_record(
         "rec", s, g.kappa, -track.RAIL_SPACING * np.sin(g.phi), cutoff=0.0
     )
-    wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.rail_profile)
+    wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.track.rail_profile)
     car = vehicle.Car.preset("unpowered")
     a = cycle.simulate_case(cfg, car, design, wheel, rail)
     b = cycle.simulate_case(cfg, car, m, wheel, rail)
@@ -483,7 +500,7 @@ def test_a_measured_geometry_file_runs_the_cycle_as_a_line(tmp_path):
         header="distance [m],curvature [1/km],cant [mm]",
         comments="",
     )
-    cfg = cycle.CycleConfig(cars=("unpowered",), total_distance=1500e3, line=str(path))
+    cfg = config.Cycle(cars=("unpowered",), total_distance=1500e3, line=str(path))
     with ThreadPoolExecutor(2) as pool:
         r = cycle.run_cycle(cfg, None, executor=pool, progress=False)
     assert r.cases == ("curve",)
@@ -491,7 +508,8 @@ def test_a_measured_geometry_file_runs_the_cycle_as_a_line(tmp_path):
     # The whole record counts (share 1): the line's rate is the record's.
     np.testing.assert_allclose(
         step.depth,
-        cycle._smoothed(step.case_depth[0], float(r.grid[1] - r.grid[0]), cfg.smoothing) * 1500e3,
+        cycle._smoothed(step.case_depth[0], float(r.grid[1] - r.grid[0]), cfg.numerics.smoothing)
+        * 1500e3,
         rtol=1e-12,
         atol=1e-18,
     )
@@ -499,7 +517,6 @@ def test_a_measured_geometry_file_runs_the_cycle_as_a_line(tmp_path):
 
 
 def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
-    from dataclasses import replace
 
     from railwear import measured
     from railwear.errors import InputFileError
@@ -507,35 +524,48 @@ def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(PAPER_TOML.replace("radius = 7000.0", "radius = -7000.0"))
     with pytest.raises(InputFileError, match="curve.2..radius") as info:
-        cycle.CycleConfig(line=str(bad)).validate()
+        config.Cycle(line=str(bad)).validate()
     assert info.value.path == str(bad) and info.value.column == "curve[2].radius"
     with pytest.raises(InvalidArgumentError) as info:
-        cycle.CycleConfig(line=3.0).validate()  # type: ignore[arg-type]
+        config.Cycle(line=3.0).validate()  # type: ignore[arg-type]
     assert info.value.argument == "line"
     short = measured.write_irregularities(
         tmp_path / "short.csv",
         track.generate_irregularities(track.china_ballastless(), 700.0, seed=1),
     )
-    base = cycle.CycleConfig(irregularity_record=str(short))
+    base = config.Cycle(track=config.Track(irregularity_record=str(short)))
     with pytest.raises(InvalidArgumentError, match="needs 1047.5 m") as info:
         base.validate()  # the longest paper case, R 7000 m, is 1022.5 m
-    assert info.value.argument == "irregularity_record"
-    replace(base, case_length=200.0).validate()  # 640 m cases fit in 699.75 m
+    assert info.value.argument == "track.irregularity_record"
+    base.updated({"numerics.case_length": 200.0}).validate()  # 640 m cases fit in 699.75 m
     with pytest.raises(InvalidArgumentError) as info:
-        replace(base, case_length=200.0, irregularity_scale=1.0).validate()
-    assert info.value.argument == "irregularity_scale"
+        base.updated({"numerics.case_length": 200.0, "track.irregularity_scale": 1.0}).validate()
+    assert info.value.argument == "track.irregularity_scale"
 
 
-def test_a_checkpoint_from_before_lines_were_data_resumes(uninterrupted, tmp_path):
+def test_a_checkpoint_of_the_flat_configuration_resumes(uninterrupted, tmp_path):
     import json
     import shutil
 
     full, out = uninterrupted
     old = tmp_path / "old"
-    shutil.copytree(out / cycle.CHECKPOINT, old / cycle.CHECKPOINT)
-    conf = old / cycle.CHECKPOINT / "config.json"
+    shutil.copytree(out / store.CHECKPOINT, old / store.CHECKPOINT)
+    conf = old / store.CHECKPOINT / "config.json"
+    # As an earlier version wrote it: the flat CycleConfig's fields, and from before
+    # lines were data, without line and irregularity_record.
     data = json.loads(conf.read_text())
+    for part in ("track", "wear", "numerics"):
+        data.update(data.pop(part))
+    data["wear_map"] = data.pop("coefficients")
+    for old_name in ("law", "scale"):
+        data[f"wear_{old_name}"] = data.pop(old_name)
     del data["line"], data["irregularity_record"]
+    assert set(data) == set(  # the CycleConfig of d323175, typed in again
+        "cars total_distance step_distance max_step_depth speed spectrum irregularity_scale "
+        "seed friction wheel_profile rail_profile rail_inclination flange_back car_parameters "
+        "case_length wear_law wear_map wear_scale hardness slip_model smoothing output_rate "
+        "drive_step grid_step".split()
+    )
     conf.write_text(json.dumps(data, sort_keys=True))
     r = cycle.run_cycle(SMALL, old, executor=ThreadPoolExecutor(1), progress=False)
     np.testing.assert_array_equal(r.total_depth("unpowered"), full.total_depth("unpowered"))

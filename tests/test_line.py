@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from railwear import line, measured, track
+from railwear import config, line, measured, track
 from railwear.errors import InputFileError, InvalidArgumentError
 from railwear.line import Curve, Line, MeasuredSection
 
@@ -333,13 +333,12 @@ def test_a_line_in_code_checks_its_parts():
 
 
 def test_the_example_record_runs_with_the_example_line_and_the_papers():
-    from railwear import cycle
 
     record = EXAMPLES / "irregularity-record-example.csv"
     irr = measured.read_irregularities(record)
     assert irr.s[-1] == pytest.approx(1300.0) and irr.s[1] == track.DEFAULT_DX
     for ln in (None, str(EXAMPLES / "line-example.toml")):
-        cycle.CycleConfig(line=ln, irregularity_record=str(record)).validate()
+        config.Cycle(line=ln, track=config.Track(irregularity_record=str(record))).validate()
 
 
 @pytest.mark.parametrize("doc", ["README.md", "docs/line-files.md"])

@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_hex
 
-from railwear import cycle, plots
+from railwear import config, cycle, plots
 
 # Both cars (the motor car brings the gear indices), two short steps.
-TWO_CARS = cycle.CycleConfig(total_distance=2 * 1500e3, case_length=200.0)
+TWO_CARS = config.Cycle(total_distance=2 * 1500e3, numerics=config.Numerics(case_length=200.0))
 UNIT = re.compile(r"\([^()]*?(?:(?:mm|µm|m|kN|N|MPa|J/m|1000 km)\b|%)")
 
 

@@ -15,7 +15,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from railwear import analysis, cycle, results, sweep
+from railwear import analysis, results, store, sweep
 from railwear.__main__ import main
 from railwear.errors import InvalidArgumentError, MissingDependencyError, SpecError
 from railwear.sweep_spec import SweepSpec, config_from_json, config_to_json
@@ -29,7 +29,7 @@ TINY_BASE = {
     "preset": "quick",
     "cars": ["unpowered"],
     "total_distance": 1500e3,
-    "case_length": 200.0,
+    "numerics.case_length": 200.0,
 }
 TINY = {"base": TINY_BASE, "vary": {"unpowered": {"primary_kx": [1.2e7, 1.468e7]}}, "seeds": 2}
 TINY_TOML = """
@@ -37,7 +37,7 @@ TINY_TOML = """
 preset = "quick"
 cars = ["unpowered"]
 total_distance = 1500e3
-case_length = 200.0
+numerics.case_length = 200.0
 
 [vary]
 unpowered.primary_kx = [1.2e7, 1.468e7]
@@ -66,7 +66,7 @@ def spec(data, **kw):
         ({"base": {"total_distance": -1.0}}, "base.total_distance", "must be > 0"),
         ({"base": {"preset": "fast"}}, "base.preset", "unknown preset"),
         ({"base": {"sped": 80.0}}, "base.sped", "did you mean speed"),
-        ({"base": {"seed": 1.5}}, "base.seed", "must be an integer"),
+        ({"base": {"track.seed": 1.5}}, "base.track.seed", "must be an integer"),
         ({"base": {"cars": ["motor", "tram"]}}, "base.cars", "unknown car"),
         ({"base": {"motor": {"primary_kz": -1.0}}}, "base.motor.primary_kz", "> 0"),
         (
@@ -81,8 +81,12 @@ def spec(data, **kw):
         ({"vary": {"speed": [80.0, "fast"]}}, "vary.speed[1]", "must be a number, not 'fast'"),
         ({"vary": {"speed": [80.0, -1.0]}}, "vary.speed[1]", "must be > 0"),
         ({"vary": {"speed": [80.0, 80.0]}}, "vary.speed[1]", "repeats"),
-        ({"vary": {"wear_map": ["paper", "median"]}}, "vary.wear_map[1]", "paper, lower or upper"),
-        ({"vary": {"case_length": [50.0]}}, "vary.case_length[0]", "> 100 m"),
+        (
+            {"vary": {"wear.coefficients": ["paper", "median"]}},
+            "vary.wear.coefficients[1]",
+            "paper, lower or upper",
+        ),
+        ({"vary": {"numerics.case_length": [50.0]}}, "vary.numerics.case_length[0]", "> 100 m"),
         ({"vary": {"primary_kx": [1e7]}}, "vary.primary_kx", "car.primary_kx"),
         ({"vary": {"car_parameters": [{}]}}, "vary.car_parameters", "motor.NAME"),
         (
@@ -97,7 +101,7 @@ def spec(data, **kw):
         ),
         ({"vary": {"mode": "grid"}}, "vary.mode", "product or zip"),
         (
-            {"vary": {"mode": "zip", "speed": [70.0, 80.0], "friction": [0.3]}},
+            {"vary": {"mode": "zip", "speed": [70.0, 80.0], "track.friction": [0.3]}},
             "vary.mode",
             "one length",
         ),
@@ -107,16 +111,16 @@ def spec(data, **kw):
             "no profile file",
         ),
         ({"vary": {"wheel_profile": ["60E1"]}}, "vary.wheel_profile[0]", "not a wheel"),
-        ({"vary": {"rail_profile": ["S1002"]}}, "vary.rail_profile[0]", "not a rail"),
+        ({"vary": {"track.rail_profile": ["S1002"]}}, "vary.track.rail_profile[0]", "not a rail"),
         ({"base": {"wheel_profile": "CHN60"}}, "base.wheel_profile", "CHN60"),
-        ({"base": {"rail_profile": 60}}, "base.rail_profile", "must be a string"),
+        ({"base": {"track.rail_profile": 60}}, "base.track.rail_profile", "must be a string"),
         ({"seeds": 0}, "seeds", ">= 1"),
         ({"seeds": [1, 1]}, "seeds[1]", "repeats"),
         ({"seeds": [1, -2]}, "seeds[1]", ">= 0"),
         ({"seeds": "three"}, "seeds", "count or a list"),
-        ({"seeds": 2, "vary": {"seed": [1, 2]}}, "seeds", "twice"),
+        ({"seeds": 2, "vary": {"track.seed": [1, 2]}}, "seeds", "twice"),
         (
-            {"monte_carlo": {"friction": {"dist": "uniform", "low": 0.2, "high": 0.4}}},
+            {"monte_carlo": {"track.friction": {"dist": "uniform", "low": 0.2, "high": 0.4}}},
             "monte_carlo.samples",
             "missing",
         ),
@@ -124,7 +128,7 @@ def spec(data, **kw):
             {
                 "monte_carlo": {
                     "samples": 0,
-                    "friction": {"dist": "normal", "mean": 0.3, "std": 0.01},
+                    "track.friction": {"dist": "normal", "mean": 0.3, "std": 0.01},
                 }
             },
             "monte_carlo.samples",
@@ -132,63 +136,68 @@ def spec(data, **kw):
         ),
         ({"monte_carlo": {"samples": 4}}, "monte_carlo", "no parameter"),
         (
-            {"monte_carlo": {"samples": 4, "friction": {"mean": 0.3}}},
-            "monte_carlo.friction.dist",
+            {"monte_carlo": {"samples": 4, "track.friction": {"mean": 0.3}}},
+            "monte_carlo.track.friction.dist",
             "missing",
         ),
         (
-            {"monte_carlo": {"samples": 4, "friction": {"dist": "gauss"}}},
-            "monte_carlo.friction.dist",
+            {"monte_carlo": {"samples": 4, "track.friction": {"dist": "gauss"}}},
+            "monte_carlo.track.friction.dist",
             "unknown distribution",
         ),
         (
-            {"monte_carlo": {"samples": 4, "friction": {"dist": "normal", "mean": 0.3}}},
-            "monte_carlo.friction.std",
+            {"monte_carlo": {"samples": 4, "track.friction": {"dist": "normal", "mean": 0.3}}},
+            "monte_carlo.track.friction.std",
             "missing",
         ),
         (
-            {"monte_carlo": {"samples": 4, "friction": {"dist": "normal", "mean": 0.3, "sd": 0.1}}},
-            "monte_carlo.friction.sd",
+            {
+                "monte_carlo": {
+                    "samples": 4,
+                    "track.friction": {"dist": "normal", "mean": 0.3, "sd": 0.1},
+                }
+            },
+            "monte_carlo.track.friction.sd",
             "unknown key",
         ),
         (
             {
                 "monte_carlo": {
                     "samples": 4,
-                    "friction": {"dist": "normal", "mean": 0.3, "std": 0.0},
+                    "track.friction": {"dist": "normal", "mean": 0.3, "std": 0.0},
                 }
             },
-            "monte_carlo.friction.std",
+            "monte_carlo.track.friction.std",
             "> 0",
         ),
         (
             {
                 "monte_carlo": {
                     "samples": 4,
-                    "friction": {"dist": "uniform", "low": 0.4, "high": 0.3},
+                    "track.friction": {"dist": "uniform", "low": 0.4, "high": 0.3},
                 }
             },
-            "monte_carlo.friction.high",
+            "monte_carlo.track.friction.high",
             "> low",
         ),
         (
             {
                 "monte_carlo": {
                     "samples": 4,
-                    "friction": {"dist": "normal", "mean": "a", "std": 1.0},
+                    "track.friction": {"dist": "normal", "mean": "a", "std": 1.0},
                 }
             },
-            "monte_carlo.friction.mean",
+            "monte_carlo.track.friction.mean",
             "must be a number",
         ),
         (
             {
                 "monte_carlo": {
                     "samples": 4,
-                    "friction": {"dist": "truncnormal", "mean": 0.3, "std": 0.1},
+                    "track.friction": {"dist": "truncnormal", "mean": 0.3, "std": 0.1},
                 }
             },
-            "monte_carlo.friction",
+            "monte_carlo.track.friction",
             "low, high or both",
         ),
         # A normal distribution on a positive quantity: a negative sample is refused.
@@ -196,26 +205,31 @@ def spec(data, **kw):
             {
                 "monte_carlo": {
                     "samples": 200,
-                    "friction": {"dist": "normal", "mean": 0.3, "std": 0.2},
+                    "track.friction": {"dist": "normal", "mean": 0.3, "std": 0.2},
                 }
             },
-            "monte_carlo.friction",
+            "monte_carlo.track.friction",
             "bound the distribution",
         ),
         (
-            {"monte_carlo": {"samples": 4, "spectrum": {"dist": "uniform", "low": 0, "high": 1}}},
-            "monte_carlo.spectrum",
+            {
+                "monte_carlo": {
+                    "samples": 4,
+                    "track.spectrum": {"dist": "uniform", "low": 0, "high": 1},
+                }
+            },
+            "monte_carlo.track.spectrum",
             "only numeric",
         ),
         (
             {
-                "vary": {"friction": [0.3, 0.4]},
+                "vary": {"track.friction": [0.3, 0.4]},
                 "monte_carlo": {
                     "samples": 4,
-                    "friction": {"dist": "uniform", "low": 0.2, "high": 0.4},
+                    "track.friction": {"dist": "uniform", "low": 0.2, "high": 0.4},
                 },
             },
-            "monte_carlo.friction",
+            "monte_carlo.track.friction",
             "also varied",
         ),
     ],
@@ -260,7 +274,10 @@ def test_cartesian_product_seeds_and_samples_make_the_runs():
             "base": {"preset": "quick"},
             "vary": {"speed": [70.0, 80.0, 83.0], "motor": {"yaw_damper_c1": [1e6, 2e6]}},
             "seeds": 2,
-            "monte_carlo": {"samples": 5, "friction": {"dist": "uniform", "low": 0.3, "high": 0.4}},
+            "monte_carlo": {
+                "samples": 5,
+                "track.friction": {"dist": "uniform", "low": 0.3, "high": 0.4},
+            },
         }
     )
     runs = s.runs()
@@ -268,15 +285,20 @@ def test_cartesian_product_seeds_and_samples_make_the_runs():
     assert [r.index for r in runs] == list(range(60))
     assert len({r.id for r in runs}) == 60
     first = runs[0]
-    assert first.values["speed"] == 70.0 and first.values["seed"] == 1 and first.sample == 0
-    assert first.config.speed == 70.0 and first.config.seed == 1
+    assert first.values["speed"] == 70.0 and first.values["track.seed"] == 1 and first.sample == 0
+    assert first.config.speed == 70.0 and first.config.track.seed == 1
     assert first.config.car_parameters == {"motor": {"yaw_damper_c1": 1e6}}
     assert first.config.total_distance == 3 * 1500e3  # the preset
-    assert {r.values["seed"] for r in runs} == {1, 2}
+    assert {r.values["track.seed"] for r in runs} == {1, 2}
     # Sample k has the same values in every combination (common random numbers).
-    f = {(r.values["speed"], r.sample): r.values["friction"] for r in runs}
+    f = {(r.values["speed"], r.sample): r.values["track.friction"] for r in runs}
     assert all(f[(70.0, k)] == f[(83.0, k)] for k in range(5))
-    assert [p.key for p in s.parameters] == ["speed", "motor.yaw_damper_c1", "seed", "friction"]
+    assert [p.key for p in s.parameters] == [
+        "speed",
+        "motor.yaw_damper_c1",
+        "track.seed",
+        "track.friction",
+    ]
 
 
 def test_zip_mode_car_prefix_wheel_and_seed_list():
@@ -294,7 +316,7 @@ def test_zip_mode_car_prefix_wheel_and_seed_list():
     )
     runs = s.runs()
     assert len(runs) == 2 * 2
-    assert [(r.values["speed"], r.values["seed"]) for r in runs] == [
+    assert [(r.values["speed"], r.values["track.seed"]) for r in runs] == [
         (70.0, 5),
         (70.0, 9),
         (80.0, 5),
@@ -324,15 +346,19 @@ def test_run_ids_are_stable_and_depend_on_the_configuration_only():
     b = {r.values["speed"]: r.id for r in spec({"vary": {"speed": [80.0, 75.0, 70.0]}}).runs()}
     assert a[70.0] == b[70.0] and a[80.0] == b[80.0] and len(set(b.values())) == 3
     # The same configuration written differently has the same id; a change changes it.
-    c = spec({"base": {"speed": 70.0}, "vary": {"friction": [0.3]}}).runs()[0]
-    d = spec({"base": {"speed": 70.0, "friction": 0.3}, "vary": {"seed": [1]}}).runs()[0]
+    c = spec({"base": {"speed": 70.0}, "vary": {"track.friction": [0.3]}}).runs()[0]
+    d = spec({"base": {"speed": 70.0, "track.friction": 0.3}, "vary": {"track.seed": [1]}}).runs()[
+        0
+    ]
     assert c.id == d.id
-    e = spec({"base": {"speed": 70.0, "friction": 0.3}, "vary": {"seed": [2]}}).runs()[0]
+    e = spec({"base": {"speed": 70.0, "track.friction": 0.3}, "vary": {"track.seed": [2]}}).runs()[
+        0
+    ]
     assert e.id != d.id
     # A different wheel is a different run.
     w = spec({"vary": {"wheel_profile": ["LMA", str(WHEEL_FILE)]}}).runs()
     assert w[0].id != w[1].id
-    assert w[0].id == spec({"vary": {"seed": [1]}}).runs()[0].id  # LMA is the default
+    assert w[0].id == spec({"vary": {"track.seed": [1]}}).runs()[0].id  # LMA is the default
 
 
 def test_config_round_trip_through_json():
@@ -342,10 +368,14 @@ def test_config_round_trip_through_json():
 
 def test_monte_carlo_is_reproducible_and_parameters_are_independent_streams():
     def samples(seed, extra=False):
-        mc = {"samples": 50, "seed": seed, "friction": {"dist": "uniform", "low": 0.2, "high": 0.5}}
+        mc = {
+            "samples": 50,
+            "seed": seed,
+            "track.friction": {"dist": "uniform", "low": 0.2, "high": 0.5},
+        }
         if extra:
-            mc["irregularity_scale"] = {"dist": "lognormal", "median": 1.0, "sigma": 0.3}
-        return [r.values["friction"] for r in spec({"monte_carlo": mc}).runs()]
+            mc["track.irregularity_scale"] = {"dist": "lognormal", "median": 1.0, "sigma": 0.3}
+        return [r.values["track.friction"] for r in spec({"monte_carlo": mc}).runs()]
 
     assert samples(3) == samples(3)
     assert samples(3) != samples(4)
@@ -367,9 +397,13 @@ def test_monte_carlo_is_reproducible_and_parameters_are_independent_streams():
 @pytest.mark.parametrize("method", ["random", "latin-hypercube"])
 def test_monte_carlo_samples_have_the_stated_distribution(dist, frozen, method):
     n = 2000
-    key = "car.primary_kx" if dist["dist"] in ("normal", "truncnormal") else "irregularity_scale"
+    key = (
+        "car.primary_kx"
+        if dist["dist"] in ("normal", "truncnormal")
+        else "track.irregularity_scale"
+    )
     if dist["dist"] == "uniform":
-        key = "friction"
+        key = "track.friction"
     car, _, name = key.partition(".")
     mc = {"samples": n, "seed": 11, "method": method}
     mc.update({car: {name: dist}} if name else {key: dist})
@@ -402,8 +436,8 @@ def test_sensitivities_rank_the_parameters():
         {
             "vary": {
                 "speed": [60.0, 70.0, 80.0],
-                "wear_map": ["lower", "upper"],
-                "friction": [0.3, 0.4],
+                "wear.coefficients": ["lower", "upper"],
+                "track.friction": [0.3, 0.4],
             },
             "seeds": 2,
         }
@@ -414,8 +448,8 @@ def test_sensitivities_rank_the_parameters():
         v = r.values
         # Depth proportional to speed; the map doubles it; friction and seed do nothing
         # much.
-        d = 1e-4 * v["speed"] / 70 * (2.0 if v["wear_map"] == "upper" else 1.0)
-        d *= 1 + 1e-3 * (v["seed"] - 1.5) + 1e-4 * (v["friction"] - 0.35)
+        d = 1e-4 * v["speed"] / 70 * (2.0 if v["wear.coefficients"] == "upper" else 1.0)
+        d *= 1 + 1e-3 * (v["track.seed"] - 1.5) + 1e-4 * (v["track.friction"] - 0.35)
         recs.append(
             sweep.RunRecord(
                 r.index, r.id, dict(v), None, "done", max_depth={"motor": d, "unpowered": d / 2}
@@ -426,13 +460,16 @@ def test_sensitivities_rank_the_parameters():
     sp = sens[("speed", "motor")]
     assert sp.numeric and sp.spearman > 0.4 and sp.src > 0.3 and res.r2["motor"] > 0.95
     assert sp.elasticity == pytest.approx(1.0, rel=1e-2)  # D proportional to speed
-    wm = sens[("wear_map", "unpowered")]
+    wm = sens[("wear.coefficients", "unpowered")]
     assert not wm.numeric and wm.correlation_ratio > 0.8
-    assert abs(sens[("friction", "motor")].spearman) < 0.1
+    assert abs(sens[("track.friction", "motor")].spearman) < 0.1
     order = [k for k, _ in sweep.ranking(list(sens.values()))]
-    assert order[:2] == ["wear_map", "speed"] and set(order[2:]) == {"friction", "seed"}
+    assert order[:2] == ["wear.coefficients", "speed"] and set(order[2:]) == {
+        "track.friction",
+        "track.seed",
+    }
     text = sweep.summary_markdown(res)
-    assert "| 1 | wear_map | eta |" in text and "Irregularity seeds" in text
+    assert "| 1 | wear.coefficients | eta |" in text and "Irregularity seeds" in text
 
 
 # -- runs ----------------------------------------------------------------------------------
@@ -477,7 +514,7 @@ def test_serial_sweep_writes_the_store(serial):
     assert list(table["status"]) == ["done"] * 4
     assert set(table.columns) >= {
         "unpowered.primary_kx",
-        "seed",
+        "track.seed",
         "max_depth_motor",
         "max_depth_unpowered",
         "mileage_unpowered",
@@ -490,13 +527,13 @@ def test_serial_sweep_writes_the_store(serial):
     for r in serial.records:
         info = json.loads((out / "runs" / r.id / "run.json").read_text())
         assert info["status"] == "done" and info["config"]["cars"] == ["unpowered"]
-        assert info["values"]["seed"] in (1, 2) and info["wall_time"] > 0
+        assert info["values"]["track.seed"] in (1, 2) and info["wall_time"] > 0
         d, _ = depths(out, r.id)
         assert np.nanmax(d) == pytest.approx(r.max_depth["unpowered"])
-        assert not (out / "runs" / r.id / cycle.CHECKPOINT).exists()
+        assert not (out / "runs" / r.id / store.CHECKPOINT).exists()
     md = (out / "summary.md").read_text()
     assert "Sensitivity ranking" in md and "unpowered.primary_kx" in md
-    for png in ("depth_vs_unpowered_primary_kx.png", "depth_vs_seed.png", "sensitivity.png"):
+    for png in ("depth_vs_unpowered_primary_kx.png", "depth_vs_track_seed.png", "sensitivity.png"):
         assert (out / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     sweep_json = json.loads((out / "sweep.json").read_text())
     assert [r["run_id"] for r in sweep_json["runs"]] == [r.id for r in serial.records]

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from railwear import track, vehicle
+from railwear import config, track, vehicle
 from railwear.errors import InvalidArgumentError, SimulationError
 
 CAR = vehicle.Car.preset("unpowered")
@@ -146,9 +146,8 @@ def test_multirate_drive_integration_matches_single_rate():
     kw = dict(length=60.0, irregularities=irr, output_rate=500)
     single = vehicle.simulate(MOTOR, dt=1e-5, drive_step=None, **kw)
     # At the cycle's drive step (measured: 1.3, 3.1, 4.9 and 2.0 %; VALIDATION.md).
-    from railwear import cycle
 
-    multi = vehicle.simulate(MOTOR, drive_step=cycle.CycleConfig().drive_step, **kw)
+    multi = vehicle.simulate(MOTOR, drive_step=config.Cycle().numerics.drive_step, **kw)
     for key, tol in (
         ("mesh_force_mean", 1e-3),
         ("mesh_force_std", 0.02),
@@ -296,9 +295,9 @@ def test_the_unpowered_cars_default_step_gives_the_run_statistics_of_1e_4_s(monk
     # creepage of every wheel within 1 % (measured 0.58, 0.18 and 0.13 %, BENCHMARKS.md).
     from railwear import cycle, profiles
 
-    cfg = cycle.CycleConfig()
-    case = next(c for c in cycle._cases(cfg) if c.name == "R7000")
-    wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.rail_profile)
+    cfg = config.Cycle()
+    case = next(c for c in cfg.cases() if c.name == "R7000")
+    wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.track.rail_profile)
     default = cycle.simulate_case(cfg, CAR, case, wheel, rail)
     assert default.time_step == vehicle.DEFAULT_DT
     monkeypatch.setattr(vehicle, "simulate", functools.partial(vehicle.simulate, dt=1e-4))

@@ -5,13 +5,22 @@ Pipeline stages, one module each: ``profiles`` (wheel and rail profiles), ``geom
 FASTSIM), ``gear`` (the traction transmission: gear mesh element, motor, drive train),
 ``track`` (track cases and irregularities), ``line`` (a line as data: its curves and
 their shares), ``measured`` (a recording car's geometry and irregularity records),
-``vehicle`` (the cars on the track); wear, cycle and results follow.
+``vehicle`` (the cars on the track), ``wear`` (Archard with Jendel's map, T-gamma);
+``config`` (what a cycle runs: :class:`Cycle` of line, cars, :class:`Track`,
+:class:`WearModel`, :class:`Numerics`), ``cycle`` (running it), ``store`` (its folder:
+checkpoint and results file), ``results`` (:class:`CycleResult`, the NetCDF file) and
+``plots`` follow.
 """
 
 from railwear import contact, errors, gear, geometry, profiles, track, vehicle
 from railwear._core import __version__
+from railwear.config import Cycle, Numerics, Track, WearModel
 
 __all__ = [
+    "Cycle",
+    "Numerics",
+    "Track",
+    "WearModel",
     "__version__",
     "contact",
     "errors",

@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -39,13 +38,13 @@ CYCLE_MINUTES = 13
 #: The cycle's options by the API field each sets (to name the option in an error).
 CYCLE_OPTIONS = {
     "wheel_profile": "--wheel",
-    "rail_profile": "--rail",
+    "track.rail_profile": "--rail",
     "flange_back": "--flange-back",
-    "wear_scale": "--wear-scale",
+    "wear.scale": "--wear-scale",
     "calibration": "--calibration",
-    "hardness": "--hardness",
+    "wear.hardness": "--hardness",
     "line": "--line",
-    "irregularity_record": "--irregularities",
+    "track.irregularity_record": "--irregularities",
     "workers": "--workers",
     "out": "--out",
 }
@@ -265,7 +264,7 @@ def _car(args: argparse.Namespace) -> int:
 
 def _default_scale() -> str:
     """Return the default wear scale as the help shows it."""
-    from railwear.calibrate import FIELD_WEAR_SCALE
+    from railwear.config import FIELD_WEAR_SCALE
 
     return f"{FIELD_WEAR_SCALE:g}"
 
@@ -396,35 +395,38 @@ def _drivetrain_demo(out: Path) -> None:
 
 def _cycle(args: argparse.Namespace) -> int:
     from railwear import cycle, results
+    from railwear.config import Cycle
+    from railwear.store import Store
 
     prog = "railwear cycle"
-    config = cycle.CycleConfig.quick() if args.quick else cycle.CycleConfig.paper()
+    config = Cycle.quick() if args.quick else Cycle.paper()
     mounting = {
         "wheel_profile": args.wheel,
-        "rail_profile": args.rail,
+        "track.rail_profile": args.rail,
         "flange_back": args.flange_back,
-        "hardness": args.hardness,
-        "wear_scale": args.wear_scale,
+        "wear.hardness": args.hardness,
+        "wear.scale": args.wear_scale,
         "line": args.line,
-        "irregularity_record": args.irregularities,
+        "track.irregularity_record": args.irregularities,
     }
     out: Path = args.out
     try:
         if args.calibration is not None:
             from railwear.calibrate import Calibration
 
-            mounting["wear_scale"] = Calibration.from_file(args.calibration).wear_scale
-        config = replace(config, **{k: v for k, v in mounting.items() if v is not None})
+            mounting["wear.scale"] = Calibration.from_file(args.calibration).wear_scale
+        config = config.updated({k: v for k, v in mounting.items() if v is not None})
         config.validate()
-        r = cycle.run_cycle(config, out, workers=args.workers)
+        r = cycle.run_cycle(config, Store(out), workers=args.workers)
         bounds = cycle.run_bounds(config, out, workers=args.workers) if args.band else {}
     except RailwearError as exc:
         return _cli.fail(prog, _cli.error_line(exc, CYCLE_OPTIONS))
     except KeyboardInterrupt:
-        steps = cycle.checkpoint_steps(out)
+        store = Store(out)
+        steps = store.steps()
         if steps:
             print(
-                f"\nrailwear: interrupted after {steps} steps, kept in {out / cycle.CHECKPOINT}"
+                f"\nrailwear: interrupted after {steps} steps, kept in {store.checkpoint}"
                 ": the same command resumes from there",
                 file=sys.stderr,
             )

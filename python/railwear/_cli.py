@@ -2,7 +2,7 @@
 
 A user's mistake ends in one line on stderr that names the option as typed and what it
 accepts, with exit status 2, before any work starts; never in a traceback. The values
-are checked where the API checks them (``CycleConfig.validate``, ``run_cycle``), and
+are checked where the API checks them (``Cycle.validate``, ``run_cycle``), and
 :func:`error_line` names the option in the API's message.
 """
 

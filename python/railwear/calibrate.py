@@ -7,7 +7,7 @@ what a fleet's wheels lose in service. This module fits that factor openly, from
 - measured tread wear rates (mm per 10,000 km, per car or for the fleet), or
 - measured worn profiles at mileages, in any supported profile format,
 
-against a cycle run (a :class:`~railwear.cycle.CycleResult` or its ``cycle.nc``). The run's
+against a cycle run (a :class:`~railwear.results.CycleResult` or its ``cycle.nc``). The run's
 depths are used without its own ``wear_scale`` (Archard is linear in K, and the contacts do
 not depend on it), so the factor is relative to the law as published. The fit is linear:
 it keeps the run's contacts, which a run at the fitted factor would change a little (the
@@ -21,8 +21,9 @@ only where the data separate the regions (enough independent observations, a des
 matrix far from singular), refused otherwise. ``holdout`` fits on the earliest part of the
 observations and predicts the rest, the check of a calibration that is not the fit itself.
 
-The default cycle's factor (:data:`FIELD_WEAR_SCALE`) is fitted to field data that are not
-the paper's: the measured tread wear rates of Chinese EMUs (:data:`CHINESE_EMU_FIELD`).
+The default cycle's factor (:data:`railwear.config.FIELD_WEAR_SCALE`) is fitted to field
+data that are not the paper's: the measured tread wear rates of Chinese EMUs
+(:data:`CHINESE_EMU_FIELD`).
 """
 
 from __future__ import annotations
@@ -40,12 +41,12 @@ import numpy as np
 import numpy.typing as npt
 
 from railwear import profiles
+from railwear.config import Cycle
 from railwear.errors import InvalidArgumentError, ProfileError
 from railwear.profiles import Profile
 
 __all__ = [
     "CHINESE_EMU_FIELD",
-    "FIELD_WEAR_SCALE",
     "Calibration",
     "Measurement",
     "Simulated",
@@ -58,15 +59,6 @@ PER_10000_KM = 1e7  # m
 #: Largest slope of the new profile where a measured profile is compared (the tread; the
 #: flange root and face are steeper): a radial difference there is wear, not a shift.
 TREAD_SLOPE = 0.2
-
-#: The default cycle's wear scale: FITTED to :data:`CHINESE_EMU_FIELD` (the mean tread wear
-#: rate of the cycle's two cars over 210,000 km equal to the field's 0.0325 mm per
-#: 10,000 km), not a check of anything. Found by running the default cycle and fitting
-#: again until the run reproduces the rate (the profile's evolution makes the depth grow
-#: less than in proportion to the scale): 0.01255 (from the first step of the run with
-#: Jendel's coefficients as published) gave 0.0128 mm per 10,000 km, 0.0319 gave 0.0264,
-#: and 0.0417 (a power law through the two) is the default (VALIDATION.md, "Calibration").
-FIELD_WEAR_SCALE = 0.0417
 
 
 @dataclass(frozen=True)
@@ -307,8 +299,13 @@ class Simulated:
             raise InvalidArgumentError(
                 f"{path} is not a readable railwear results file ({exc})", argument="results"
             ) from exc
-        cfg = d["configuration"]
-        scale = float(cfg.get("wear_scale", 1.0))
+        raw = dict(d["configuration"])  # type: ignore[call-overload]
+        if "wear" not in raw:
+            # Written before the cycle was composed: the flat fields, and before the
+            # calibration no wear scale (the law as published).
+            raw.setdefault("wear_scale", 1.0)
+        cfg = Cycle.from_dict(raw)
+        scale = float(cfg.wear.scale)
         cars = tuple(d["cars"])
         mileage, depth, regions, prof = {}, {}, {}, {}
         for i, car in enumerate(cars):
@@ -318,8 +315,8 @@ class Simulated:
             prof[car] = d["profile_z"][i][ok]
             if "region_depth" in d and np.all(np.isfinite(d["region_depth"][i][ok])):
                 regions[car] = d["region_depth"][i][ok]
-        archard = cfg.get("wear_law", "archard") == "archard"
-        k = getattr(wear.JendelMap, cfg.get("wear_map", "paper"))().k if archard else None
+        archard = cfg.wear.law == "archard"
+        k = getattr(wear.JendelMap, cfg.wear.coefficients)().k if archard else None
         return cls(
             cars=cars,
             mileage=mileage,
@@ -334,11 +331,11 @@ class Simulated:
 
     @classmethod
     def from_result(cls, result: object) -> Simulated:
-        """Take a :class:`~railwear.cycle.CycleResult` in memory."""
+        """Take a :class:`~railwear.results.CycleResult` in memory."""
         from railwear import results, wear
 
         cfg = result.config  # type: ignore[attr-defined]
-        scale = float(cfg.wear_scale)
+        scale = float(cfg.wear.scale)
         mileage, depth, regions, prof = {}, {}, {}, {}
         for car in cfg.cars:
             total = result.total_depth(car)  # type: ignore[attr-defined]
@@ -355,13 +352,13 @@ class Simulated:
                     for p in result.profiles[car]  # type: ignore[attr-defined]
                 ]
             )
-        archard = cfg.wear_law == "archard"
+        archard = cfg.wear.law == "archard"
         return cls(
             cars=tuple(cfg.cars),
             mileage=mileage,
             depth=depth,
             regions=regions if archard and len(regions) == len(cfg.cars) else None,
-            map_k=getattr(wear.JendelMap, cfg.wear_map)().k if archard else None,
+            map_k=getattr(wear.JendelMap, cfg.wear.coefficients)().k if archard else None,
             y=results.PROFILE_Y,
             profile_z=prof,
             wear_scale=scale,
@@ -468,7 +465,7 @@ class Calibration:
     Attributes
     ----------
     wear_scale
-        The factor on the wear law's coefficients (``CycleConfig.wear_scale``).
+        The factor on the wear law's coefficients (``Cycle.wear.scale``).
     uncertainty
         Its standard uncertainty (NaN where one observation without a stated uncertainty
         leaves it unknown).

@@ -19,8 +19,8 @@ from railwear.results import PAPER  # noqa: E402
 if TYPE_CHECKING:
     from collections.abc import Mapping
 
-    from railwear.cycle import CycleResult
     from railwear.measured import SpectrumEstimate
+    from railwear.results import CycleResult
     from railwear.sweep import SweepResult
     from railwear.track import IrregularitySpectrum
     from railwear.vehicle import Car
@@ -584,7 +584,7 @@ def sweep_figures(result: SweepResult) -> list[Path]:
                     label = f"{car} car" + (" (stopped early)" if status == "stopped" else "")
                     ax.plot(x, y, marker, ls="", color=color, mfc=fill, alpha=0.75, label=label)
             levels = result.spec.vary.get(p) if p in result.spec.vary else None
-            if levels is not None or key == "seed":
+            if levels is not None or key == "track.seed":
                 groups: dict[float, list[float]] = {}
                 for r in shown:
                     if r.status == "done" and car in r.max_depth:

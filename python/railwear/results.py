@@ -1,4 +1,7 @@
-"""The results file of a cycle: one self-describing NetCDF file.
+"""A cycle's results: per car and mileage step, in memory and as one NetCDF file.
+
+:class:`CycleResult` holds what a run produced (profiles, wear and indices per step, per
+car, each step a :class:`StepResult`); :func:`write` puts it in a self-describing file.
 
 Written with :mod:`scipy.io` (NetCDF 3, classic format; opens in xarray, ncdump, Panoply,
 MATLAB) after the CF conventions where they apply: every dimension has its coordinate
@@ -18,7 +21,7 @@ from __future__ import annotations
 import json
 import math
 import platform
-from dataclasses import asdict
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -26,15 +29,25 @@ import numpy as np
 import numpy.typing as npt
 from scipy.io import netcdf_file
 
-from railwear import vehicle
+from railwear import vehicle, wear
 from railwear._core import __version__
+from railwear.config import FIELD_WEAR_SCALE, Cycle
+from railwear.errors import InvalidArgumentError
+from railwear.profiles import Profile
 
 if TYPE_CHECKING:
     from collections.abc import Mapping
 
-    from railwear.cycle import CycleResult
-
-__all__ = ["GEAR_INDICES", "PAPER", "PROFILE_Y", "read", "summary_markdown", "write"]
+__all__ = [
+    "GEAR_INDICES",
+    "PAPER",
+    "PROFILE_Y",
+    "CycleResult",
+    "StepResult",
+    "read",
+    "summary_markdown",
+    "write",
+]
 
 #: Lateral grid of the profiles in the file, m: from the built-in wheels' flange back
 #: (-70 mm) to 60 mm field-side of the taping line, every 0.25 mm.
@@ -59,6 +72,102 @@ PAPER = {
         "stress_max": 10.1,
     },
 }
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What one mileage step produced for one car.
+
+    Attributes
+    ----------
+    mileage
+        Mileage at the end of the step, m.
+    depth
+        Wear depth of the step over the arc-length grid, m (smoothed, as applied).
+    energy
+        Mean contact patch energy per wheel of the leading wheelset, per case, N (Eq. 4),
+        over the samples in contact.
+    gear
+        Motor car: per-case gear statistics averaged over the drives (mesh force std,
+        DTE std, contact-stress std, max contact stress); empty for the unpowered car.
+    case_depth
+        Wear depth per metre of running on each case's transition and curve (shape
+        (cases, grid)), m/m, before weighting and smoothing.
+    region_depth
+        Archard: the step's wear depth per region of the map (K1 to K4) with K = 1 and
+        without the wear scale (shape (4, grid)), m, on the same contacts as ``depth``:
+        any map with the same boundaries, and any scale, follows from it linearly (the
+        band of the coefficients, the calibration per region). None for T-gamma.
+
+    """
+
+    mileage: float
+    depth: FloatArray
+    energy: FloatArray
+    gear: dict[str, FloatArray] = field(default_factory=dict)
+    case_depth: FloatArray | None = None
+    region_depth: FloatArray | None = None
+
+    def depth_with(self, law: wear.JendelMap, scale: float = 1.0) -> FloatArray:
+        """Return the step's depth on the same contacts with the map ``law``, times ``scale``.
+
+        Raises
+        ------
+        InvalidArgumentError
+            The step has no region depths (T-gamma law).
+
+        """
+        if self.region_depth is None:
+            raise InvalidArgumentError("the T-gamma law has no wear-map regions", argument="law")
+        k, _, _, _ = law._args()
+        return scale * (np.asarray(k) @ self.region_depth)
+
+
+@dataclass
+class CycleResult:
+    """A cycle's results: profiles, wear and indices per step, per car."""
+
+    config: Cycle
+    grid: FloatArray
+    cases: tuple[str, ...]
+    mileage: dict[str, list[float]]
+    profiles: dict[str, list[Profile]]
+    steps: dict[str, list[StepResult]]
+    stopped: str = ""
+
+    @property
+    def status(self) -> str:
+        """Return how the cycle ended: why it stopped, ``"completed"``, or how far it got."""
+        if self.stopped:
+            return self.stopped
+        reached = min(self.mileage[c][-1] for c in self.config.cars)
+        total = self.config.total_distance
+        if reached >= total - 1e-6:
+            return "completed"
+        return (
+            f"incomplete: {reached / 1e3:.0f} of {total / 1e3:.0f} km (run again with the "
+            "same configuration and folder to go on)"
+        )
+
+    def total_depth(self, car: str) -> FloatArray:
+        """Accumulated wear depth of ``car`` after each step (shape (steps, grid)), m."""
+        d = np.array([s.depth for s in self.steps[car]])
+        return np.cumsum(d, axis=0) if d.size else np.zeros((0, self.grid.size))
+
+    def total_band(self, car: str) -> FloatArray:
+        """Return the band of :meth:`total_depth` (shape (steps, 2, grid): lower, upper), m.
+
+        Each step's lower and upper depth comes from the contacts of the profile worn with
+        the median coefficients: a first-order band, which leaves out how a shallower or
+        deeper wear would have changed the contact on later steps.
+        """
+        steps = self.steps[car]
+        if not steps or any(s.region_depth is None for s in steps):
+            return np.zeros((0, 2, self.grid.size))
+        bounds = (wear.JendelMap.lower(), wear.JendelMap.upper())
+        scale = self.config.wear.scale
+        band = [[s.depth_with(m, scale) for m in bounds] for s in steps]
+        return np.cumsum(np.array(band), axis=0)
 
 
 def write(result: CycleResult, path: str | Path) -> Path:
@@ -108,7 +217,7 @@ def write(result: CycleResult, path: str | Path) -> Path:
         )
         f.cars = ",".join(cars)
         f.cases = ",".join(result.cases)
-        f.configuration = json.dumps(asdict(cfg))
+        f.configuration = json.dumps(cfg.to_dict())
         # Every number of each car's preset as run (defaults and the cycle's overrides).
         f.car_parameters = json.dumps(
             {c: vehicle.Car.load(c, cfg.car_parameters.get(c)).parameters() for c in cars}
@@ -238,9 +347,7 @@ def read(path: str | Path) -> dict[str, object]:
 
 def _scale_line(scale: float) -> str:
     """Say what the wear scale is and where it comes from."""
-    from railwear import calibrate
-
-    if scale == calibrate.FIELD_WEAR_SCALE:
+    if scale == FIELD_WEAR_SCALE:
         return (
             f"Wear scale {scale:.4g}: FITTED to the tread wear rate of Chinese EMUs on lines "
             "of the paper's kind, 0.0325 mm per 10,000 km, the mean of the cars (Hou, Liu, "
@@ -260,10 +367,11 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
     """
     cfg = result.config
     line = "the paper's Table 1" if cfg.line in (None, "paper") else cfg.line
+    tr = cfg.track
     irregularities = (
-        f"{cfg.spectrum} irregularities x {cfg.irregularity_scale:g} (seed {cfg.seed})"
-        if cfg.irregularity_record is None
-        else f"measured irregularities {cfg.irregularity_record}"
+        f"{tr.spectrum} irregularities x {tr.irregularity_scale:g} (seed {tr.seed})"
+        if tr.irregularity_record is None
+        else f"measured irregularities {tr.irregularity_record}"
     )
     lines = [
         "# railwear cycle summary",
@@ -271,11 +379,15 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
         f"Cars: {', '.join(cfg.cars)}; {cfg.step_rule()} up to "
         f"{cfg.total_distance / 1e3:.0f} km; line: {line} "
         f"({', '.join(result.cases)}); {irregularities}; {cfg.wheel_profile} wheels on "
-        f"{cfg.rail_profile} rails "
-        + (f"at 1:{1 / math.tan(cfg.rail_inclination):.0f}" if cfg.rail_inclination else "upright")
+        f"{cfg.track.rail_profile} rails "
+        + (
+            f"at 1:{1 / math.tan(cfg.track.rail_inclination):.0f}"
+            if cfg.track.rail_inclination
+            else "upright"
+        )
         + ", flange back "
-        f"{cfg.flange_back * 1e3:.1f} mm; slip model {cfg.slip_model}; wear map: "
-        f"{cfg.wear_map}."
+        f"{cfg.flange_back * 1e3:.1f} mm; slip model {cfg.wear.slip_model}; wear map: "
+        f"{cfg.wear.coefficients}."
         + "".join(
             f" {car} car parameters changed: "
             + ", ".join(f"{k} = {v:g}" for k, v in sorted(ov.items()))
@@ -284,7 +396,7 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
             if ov
         ),
         "",
-        _scale_line(cfg.wear_scale),
+        _scale_line(cfg.wear.scale),
         "",
         f"Ended: {result.status}.",
         "",
@@ -312,7 +424,7 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
         rate = d * 1e3 / km * 1e4 if km > 0 else float("nan")
         lines.append(
             f"| {car} | {km:.0f} | {d * 1e3:.3f} | {lo:.3f} to {hi:.3f}{full} "
-            f"| {d * 1e3 / cfg.wear_scale:.3g} | {rate:.4f} | {ref} |"
+            f"| {d * 1e3 / cfg.wear.scale:.3g} | {rate:.4f} | {ref} |"
         )
     lines += [
         "",

@@ -66,7 +66,7 @@ from typing import Any
 
 import numpy as np
 
-from railwear import _cli, cycle, plots
+from railwear import _cli, cycle, plots, results, store
 from railwear._core import __version__
 from railwear.analysis import CARS, Sensitivity, ranking, sensitivities, value_text
 from railwear.errors import InvalidArgumentError, MissingDependencyError, RailwearError, SpecError
@@ -292,7 +292,7 @@ def _execute(payload: Mapping[str, Any], executor: Executor) -> dict[str, Any]:
             if scratch is not None:
                 out["netcdf"] = (work / "cycle.nc").read_bytes()
             # The results file holds every step; the checkpoint was for resuming.
-            shutil.rmtree(work / cycle.CHECKPOINT, ignore_errors=True)
+            shutil.rmtree(work / store.CHECKPOINT, ignore_errors=True)
     finally:
         if scratch is not None:
             shutil.rmtree(scratch, ignore_errors=True)
@@ -307,7 +307,7 @@ def _execute(payload: Mapping[str, Any], executor: Executor) -> dict[str, Any]:
     return out
 
 
-def _outcome(result: cycle.CycleResult) -> dict[str, Any]:
+def _outcome(result: results.CycleResult) -> dict[str, Any]:
     depth, band, mileage = {}, {}, {}
     for car in result.config.cars:
         total = result.total_depth(car)
@@ -881,14 +881,10 @@ def summary_markdown(result: SweepResult, figures: Sequence[Path] = ()) -> str:
         f"{n} runs ({counts}); this call ran {result.executed} and kept {result.skipped} "
         f"finished before. Base: cars {', '.join(base.cars)}, "
         f"{base.total_distance / 1e3:.0f} km in {base.step_rule()}, at "
-        f"{base.speed * 3.6:.0f} km/h, {base.spectrum} irregularities x "
-        f"{base.irregularity_scale:g}, wear map {base.wear_map}"
-        + "".join(
-            f", {name.replace('_', ' ')} {getattr(base, name)}"
-            for name in ("wheel_profile", "rail_profile")
-            if hasattr(base, name)
-        )
-        + (f", cases cut to {base.case_length:g} m" if base.case_length else "")
+        f"{base.speed * 3.6:.0f} km/h, {base.track.spectrum} irregularities x "
+        f"{base.track.irregularity_scale:g}, wear map {base.wear.coefficients}, "
+        f"wheel profile {base.wheel_profile}, rail profile {base.track.rail_profile}"
+        + (f", cases cut to {base.numerics.case_length:g} m" if base.numerics.case_length else "")
         + ".",
         "",
     ]
@@ -977,9 +973,9 @@ def summary_markdown(result: SweepResult, figures: Sequence[Path] = ()) -> str:
 
 
 def _seed_spread(result: SweepResult, cars: Sequence[str]) -> dict[str, float]:
-    if "seed" not in result.parameters:
+    if "track.seed" not in result.parameters:
         return {}
-    others = [k for k in result.parameters if k != "seed"]
+    others = [k for k in result.parameters if k != "track.seed"]
     out = {}
     for car in cars:
         groups: dict[tuple[str, ...], list[float]] = {}

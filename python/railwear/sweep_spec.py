@@ -7,10 +7,11 @@ A sweep is written in TOML (read with the standard library's :mod:`tomllib`)::
     tasks = "cycles"                # or "cases": the (car, case) runs inside a cycle
     retries = 2                     # Dask retries of a task that raised (not a model error)
 
-    [base]                          # one cycle: a preset, then any CycleConfig field
+    [base]                          # one cycle: a preset, then any field of the Cycle
     preset = "quick"                # "quick" or "paper" (the default)
     cars = ["motor", "unpowered"]
     total_distance = 4500e3
+    numerics.step_distance = 750e3  # a field of a part: track., wear. or numerics.
     motor.primary_ky = 6.0e6        # a car parameter (Car.preset("motor").parameter_table()) ...
     car.yaw_damper_c1 = 2.0e6       # ... of one car, or of every car in `cars`
     wheel_profile = "S1002"         # a built-in profile (LMA by default) or a profile file
@@ -18,24 +19,25 @@ A sweep is written in TOML (read with the standard library's :mod:`tomllib`)::
     [vary]                          # listed values; every combination (or mode = "zip")
     speed = [69.4, 83.3]
     motor.yaw_damper_c1 = [1.2e6, 2.45e6]
-    wear_map = ["lower", "paper", "upper"]
-    seeds = 3                       # irregularity seeds base.seed, +1, +2 (or a list)
+    wear.coefficients = ["lower", "paper", "upper"]
+    seeds = 3                       # irregularity seeds base track.seed, +1, +2 (or a list)
 
     [monte_carlo]                   # each combination again with each sample
     samples = 16
     seed = 7
     method = "random"               # or "latin-hypercube"
-    friction = {dist = "uniform", low = 0.3, high = 0.45}
+    track.friction = {dist = "uniform", low = 0.3, high = 0.45}
     unpowered.primary_kx = {dist = "normal", mean = 1.468e7, std = 1e6}
-    irregularity_scale = {dist = "lognormal", median = 1.0, sigma = 0.2}
+    track.irregularity_scale = {dist = "lognormal", median = 1.0, sigma = 0.2}
     car.primary_kz = {dist = "truncnormal", mean = 1.176e6, std = 2e5, low = 8e5}
 
 Everything is checked before a run starts: an unknown table, field or car parameter, a
 value of the wrong type, an empty list, a value out of range (through
-:meth:`railwear.cycle.CycleConfig.validate` and :func:`railwear.vehicle.car_parameters`,
+:meth:`railwear.config.Cycle.validate` and the car files' own checks,
 for every listed value, every Monte Carlo sample and every combination) is refused with
 a :class:`railwear.errors.SpecError` whose message starts with the field, e.g.
-``vary.motor.yaw_damper_c1: unknown parameter``.
+``vary.motor.yaw_damper_c1: unknown parameter``; a field of the former flat configuration
+(``wear_map``) is named with its path now (``wear.coefficients``).
 
 :meth:`SweepSpec.runs` expands the spec into runs: the combinations of ``[vary]`` (in
 the order written; the last one varies fastest), crossed with the seeds, crossed with the
@@ -43,7 +45,7 @@ Monte Carlo samples. Sample ``k`` has the same values in every combination (comm
 numbers), and each parameter's samples depend only on the Monte Carlo seed and the
 parameter's name (a numpy Generator seeded by both; inverse-CDF sampling), so adding a
 parameter does not change the others'. Each run's id is a hash of its fully resolved
-configuration (every CycleConfig field, with the wheel and rail profiles by their points
+configuration (every field of the Cycle, with the wheel and rail profiles by their points
 rather than their names or files): the same run in another sweep, or the same sweep
 started again, has the same id. Profile files given relative to the spec are passed to
 the cycle as absolute paths.
@@ -51,7 +53,6 @@ the cycle as absolute paths.
 
 from __future__ import annotations
 
-import dataclasses
 import difflib
 import functools
 import hashlib
@@ -72,7 +73,7 @@ import numpy as np
 import numpy.typing as npt
 
 from railwear import profiles, vehicle
-from railwear.cycle import CycleConfig
+from railwear.config import FLAT_FIELDS, GROUPS, Cycle
 from railwear.errors import InvalidArgumentError, ProfileError, SpecError
 from railwear.profiles import Profile
 
@@ -93,7 +94,7 @@ __all__ = [
 FloatArray = npt.NDArray[np.float64]
 
 #: Presets a ``[base]`` table starts from (``preset = ...``).
-PRESETS = {"paper": CycleConfig.paper, "quick": CycleConfig.quick}
+PRESETS = {"paper": Cycle.paper, "quick": Cycle.quick}
 #: Prefixes of car parameters: one car, or ``car`` for every car of the run's ``cars``.
 CAR_PREFIXES = ("motor", "unpowered", "car")
 #: Distributions of ``[monte_carlo]`` and their keys (truncnormal: ``low`` and/or ``high``).
@@ -103,17 +104,13 @@ DISTRIBUTIONS = {
     "lognormal": ("median", "sigma"),
     "truncnormal": ("mean", "std", "low", "high"),
 }
-#: CycleConfig fields that name a profile (a built-in or a file), and the profile's kind.
-PROFILE_FIELDS = {
-    name: kind
-    for name, kind in (("wheel_profile", "wheel"), ("rail_profile", "rail"))
-    if name in {f.name for f in dataclasses.fields(CycleConfig)}
-}
+#: Fields of the Cycle that name a profile (a built-in or a file), and the profile's kind.
+PROFILE_FIELDS = {"wheel_profile": "wheel", "track.rail_profile": "rail"}
 #: Keys of the ``[sweep]`` table.
 SWEEP_KEYS = ("name", "description", "tasks", "retries")
 TABLES = ("sweep", "base", "vary", "seeds", "monte_carlo")
-_HINTS = typing.get_type_hints(CycleConfig)
-_FIELDS = tuple(f.name for f in dataclasses.fields(CycleConfig))
+_HINTS = Cycle.fields()
+_FIELDS = tuple(_HINTS)
 
 
 @functools.cache
@@ -139,17 +136,18 @@ def _cars_with(name: str, cars: Sequence[str]) -> tuple[str, ...]:
 
 @dataclass(frozen=True)
 class Parameter:
-    """A parameter a sweep sets: a CycleConfig field or a car parameter.
+    """A parameter a sweep sets: a field of the Cycle or a car parameter.
 
     Attributes
     ----------
     key
-        Its name in the spec and the results: ``"speed"``, ``"motor.yaw_damper_c1"``,
-        ``"car.primary_kx"`` (every car); ``"seed"`` for the seeds.
+        Its name in the spec and the results: ``"speed"``, ``"wear.scale"``,
+        ``"motor.yaw_damper_c1"``, ``"car.primary_kx"`` (every car); ``"track.seed"`` for
+        the seeds.
     kind
         ``"field"`` or ``"car"``.
     name
-        The CycleConfig field or car parameter.
+        The field's dotted path, or the car parameter.
     car
         For a car parameter: ``"motor"``, ``"unpowered"`` or ``"car"``.
 
@@ -278,7 +276,7 @@ class Run:
         The new wheel profile and the rail profile, read once (their points go with the
         tasks).
     values
-        The varied parameters' values by key (``[vary]``, ``"seed"`` from the seeds,
+        The varied parameters' values by key (``[vary]``, ``"track.seed"`` from the seeds,
         ``[monte_carlo]``), in the spec's order.
     sample
         Monte Carlo sample index, or None.
@@ -287,7 +285,7 @@ class Run:
 
     index: int
     id: str
-    config: CycleConfig
+    config: Cycle
     identity: Mapping[str, Any] = field(repr=False, compare=False)
     wheel_profile: Profile | None = field(repr=False, compare=False)
     rail_profile: Profile | None = field(default=None, repr=False, compare=False)
@@ -334,7 +332,7 @@ class SweepSpec:
     """
 
     name: str
-    base: CycleConfig
+    base: Cycle
     vary: Mapping[Parameter, tuple[object, ...]] = field(default_factory=dict)
     mode: str = "product"
     seeds: tuple[int, ...] | None = None
@@ -393,7 +391,7 @@ class SweepSpec:
         for p in self.parameters:
             if p.key != key:
                 continue
-            if p.key == "seed":
+            if p.key == _SEED.key:
                 return False
             if self.monte_carlo is not None and p in self.monte_carlo.distributions:
                 return True
@@ -429,7 +427,7 @@ class SweepSpec:
         return lines
 
 
-_SEED = Parameter("seed", "field", "seed")
+_SEED = Parameter("track.seed", "field", "track.seed")
 
 
 def load_spec(spec: SweepSpec | str | os.PathLike[str]) -> SweepSpec:
@@ -437,20 +435,14 @@ def load_spec(spec: SweepSpec | str | os.PathLike[str]) -> SweepSpec:
     return spec if isinstance(spec, SweepSpec) else SweepSpec.read(spec)
 
 
-def config_to_json(config: CycleConfig) -> dict[str, Any]:
-    """Return the configuration as JSON-ready data (tuples as lists)."""
-    return json.loads(json.dumps(dataclasses.asdict(config)))
+def config_to_json(config: Cycle) -> dict[str, Any]:
+    """Return the cycle as JSON-ready data (:meth:`Cycle.to_dict`)."""
+    return json.loads(json.dumps(config.to_dict()))
 
 
-def config_from_json(data: Mapping[str, Any]) -> CycleConfig:
-    """Rebuild a CycleConfig from :func:`config_to_json`'s data."""
-    kwargs = {}
-    for name, value in data.items():
-        hint = _HINTS.get(name)
-        if typing.get_origin(hint) is tuple and isinstance(value, list):
-            value = tuple(value)
-        kwargs[name] = value
-    return CycleConfig(**kwargs)
+def config_from_json(data: Mapping[str, Any]) -> Cycle:
+    """Rebuild a Cycle from :func:`config_to_json`'s data (:meth:`Cycle.from_dict`)."""
+    return Cycle.from_dict(data)
 
 
 def profile_digest(profile: Profile) -> str:
@@ -461,7 +453,7 @@ def profile_digest(profile: Profile) -> str:
     return "sha256:" + h.hexdigest()
 
 
-def identity(config: CycleConfig, profs: Mapping[str, Profile]) -> dict[str, Any]:
+def identity(config: Cycle, profs: Mapping[str, Profile]) -> dict[str, Any]:
     """Return the data a run's id hashes: the configuration, profiles by their points."""
     data = config_to_json(config)
     for name, prof in profs.items():
@@ -571,23 +563,35 @@ def _classify(path: str, parts: Sequence[str], where: str) -> Parameter:
         name = parts[0]
         if name == "car_parameters":
             raise _fail(path, "set car parameters as motor.NAME, unpowered.NAME or car.NAME")
-        if name in _FIELDS:
-            return Parameter(name, "field", name)
         if name in _car_parameter_names():
             raise _fail(
                 path,
                 f"unknown parameter: {name} is a car parameter, write motor.{name}, "
                 f"unpowered.{name} or car.{name} (both cars)",
             )
-        hint = _did_you_mean(name, _FIELDS)
+        if name in FLAT_FIELDS:
+            raise _fail(path, f"unknown parameter: {name} is now {FLAT_FIELDS[name]}")
+    dotted = ".".join(parts)
+    if dotted in _FIELDS:
+        return Parameter(dotted, "field", dotted)
+    if parts[0] in GROUPS:
+        hint = _did_you_mean(dotted, _FIELDS)
+        raise _fail(path, f"unknown field{hint}; {parts[0]} has {_part_fields(parts[0])}")
+    if len(parts) == 1:
+        hint = _did_you_mean(dotted, _FIELDS)
         raise _fail(
             path,
-            f"unknown parameter{hint}; {where} takes CycleConfig fields and car parameters "
-            "as motor.NAME, unpowered.NAME or car.NAME",
+            f"unknown parameter{hint}; {where} takes the Cycle's fields (track., wear. and "
+            "numerics. for its parts) and car parameters as motor.NAME, unpowered.NAME or "
+            "car.NAME",
         )
     raise _fail(
         path, "unknown parameter; car parameters are written motor.NAME, unpowered.NAME or car.NAME"
     )
+
+
+def _part_fields(part: str) -> str:
+    return ", ".join(k.split(".", 1)[1] for k in _FIELDS if k.startswith(part + "."))
 
 
 def _flatten(
@@ -596,7 +600,10 @@ def _flatten(
     """Yield ``(path, parts, value)`` for the entries of a table, car tables opened."""
     for key, value in table.items():
         parts = key.split(".")
-        if isinstance(value, Mapping) and not leaf(value) and parts[0] in CAR_PREFIXES:
+        # A car's table or a part's ([vary.wear] or wear = {...}); a part's field given as
+        # a dotted key holds its value (a distribution table in [monte_carlo]).
+        opens = parts[0] in CAR_PREFIXES or (parts[0] in GROUPS and len(parts) == 1)
+        if isinstance(value, Mapping) and not leaf(value) and opens:
             if len(parts) != 1:
                 raise _fail(f"{prefix}.{key}", "unknown parameter")
             for sub, v in value.items():
@@ -699,7 +706,7 @@ def _overlaps(p: Parameter, q: Parameter, cars: Sequence[str]) -> bool:
 
 def _parse_base(
     table: Mapping[str, Any], base_dir: Path
-) -> tuple[CycleConfig, dict[str, float], dict[str, str]]:
+) -> tuple[Cycle, dict[str, float], dict[str, str]]:
     table = dict(table)
     preset = _convert("base.preset", str, table.pop("preset", "paper"))
     if preset not in PRESETS:
@@ -726,7 +733,7 @@ def _parse_base(
             _check_car_value(path, p.name, v, p.car)
             cars.setdefault(p.car or "car", {})[p.name] = v
             origins[p.key] = path
-    config = replace(config, **fields)  # type: ignore[arg-type]
+    config = config.updated(fields)
     both = cars.pop("car", {})
     for car in cars:
         if car not in config.cars:
@@ -748,11 +755,11 @@ def _parse_base(
     _validate(config, lambda arg: origins.get(arg or "", f"base.{arg}" if arg else "base"))
     for name, kind in PROFILE_FIELDS.items():
         if name not in fields:  # the preset's, checked too
-            _profile_value(origins.get(name, f"base.{name}"), getattr(config, name), kind, base_dir)
+            _profile_value(origins.get(name, f"base.{name}"), config.value(name), kind, base_dir)
     return config, both, origins
 
 
-def _validate(config: CycleConfig, origin: Callable[[str | None], str]) -> None:
+def _validate(config: Cycle, origin: Callable[[str | None], str]) -> None:
     try:
         config.validate()
     except InvalidArgumentError as exc:
@@ -800,7 +807,7 @@ def _resolve_profile(text: str) -> Profile:
 
 
 def _parse_vary(
-    table: Mapping[str, Any], base: CycleConfig, mode: str, base_dir: Path, paths: dict[str, str]
+    table: Mapping[str, Any], base: Cycle, mode: str, base_dir: Path, paths: dict[str, str]
 ) -> dict[Parameter, tuple[object, ...]]:
     vary: dict[Parameter, tuple[object, ...]] = {}
     for path, parts, value in _flatten(table, "vary", lambda v: False):
@@ -834,7 +841,7 @@ def _parse_vary(
                         item, str(cv), PROFILE_FIELDS[p.name], base_dir
                     )[0]
                 run_value = paths.get(cv, cv) if isinstance(cv, str) else cv
-                cand = replace(base, **{p.name: run_value})  # type: ignore[arg-type]
+                cand = base.updated({p.name: run_value})
                 try:
                     cand.validate()
                 except InvalidArgumentError as exc:
@@ -856,11 +863,11 @@ def _parse_vary(
     return vary
 
 
-def _parse_seeds(path: str, value: object, base: CycleConfig) -> tuple[int, ...]:
+def _parse_seeds(path: str, value: object, base: Cycle) -> tuple[int, ...]:
     if isinstance(value, int) and not isinstance(value, bool):
         if value < 1:
             raise _fail(path, f"a count of seeds must be >= 1, got {value}")
-        return tuple(base.seed + k for k in range(value))
+        return tuple(base.track.seed + k for k in range(value))
     if not isinstance(value, list):
         raise _fail(path, f"must be a count or a list of integer seeds, not {_type_name(value)}")
     if not value:
@@ -876,7 +883,7 @@ def _parse_seeds(path: str, value: object, base: CycleConfig) -> tuple[int, ...]
     return tuple(seeds)  # type: ignore[arg-type]
 
 
-def _parse_monte_carlo(table: Mapping[str, Any], base: CycleConfig) -> MonteCarlo:
+def _parse_monte_carlo(table: Mapping[str, Any], base: Cycle) -> MonteCarlo:
     table = dict(table)
     if "samples" not in table:
         raise _fail("monte_carlo.samples", "missing (the number of samples)")
@@ -896,7 +903,7 @@ def _parse_monte_carlo(table: Mapping[str, Any], base: CycleConfig) -> MonteCarl
             raise _fail(
                 path,
                 f"only numeric parameters can be sampled ({p.key} is {p.hint}); list its values "
-                "in [vary]" + (" or use seeds" if p.key == "seed" else ""),
+                "in [vary]" + (" or use seeds" if p == _SEED else ""),
             )
         if p.kind == "car" and p.car in ("motor", "unpowered") and p.car not in base.cars:
             raise _fail(path, f"the {p.car} car is not in base.cars {list(base.cars)}")
@@ -905,7 +912,7 @@ def _parse_monte_carlo(table: Mapping[str, Any], base: CycleConfig) -> MonteCarl
             raise _fail(path, f"also sampled as monte_carlo.{clash.key}")
         dists[p] = _parse_distribution(path, value)
     if not dists:
-        raise _fail("monte_carlo", "no parameter to sample (e.g. friction = {dist = ...})")
+        raise _fail("monte_carlo", "no parameter to sample (e.g. track.friction = {dist = ...})")
     mc = MonteCarlo(samples, seed, method, dists)  # type: ignore[arg-type]
     for p, values in mc.sample().items():
         for k, v in enumerate(values):
@@ -921,7 +928,7 @@ def _parse_monte_carlo(table: Mapping[str, Any], base: CycleConfig) -> MonteCarl
                     raise _fail(path, f"sample {k} = {v:g} is out of range ({exc}){fix}") from exc
             else:
                 try:
-                    replace(base, **{p.name: float(v)}).validate()
+                    base.updated({p.name: float(v)}).validate()
                 except InvalidArgumentError as exc:
                     if exc.argument == p.name:
                         raise _fail(path, f"sample {k} = {v:g}: {exc}{fix}") from exc
@@ -1016,7 +1023,7 @@ def _expand(spec: SweepSpec) -> list[Run]:
                     raise _fail(origin(exc.argument), f"{exc} (in the run with {where})") from exc
                 used = {}
                 for name, kind in PROFILE_FIELDS.items():
-                    text = getattr(config, name)
+                    text = config.value(name)
                     if text not in profs:
                         profs[text] = _profile_value(origin(name), text, kind, spec.base_dir)[1]
                     used[name] = profs[text]
@@ -1038,7 +1045,7 @@ def _expand(spec: SweepSpec) -> list[Run]:
 
 def _resolve(
     spec: SweepSpec, assign: Sequence[tuple[Parameter, object, str]]
-) -> tuple[CycleConfig, dict[str, str]]:
+) -> tuple[Cycle, dict[str, str]]:
     """Apply the assignments to the base: fields first, then car parameters."""
     base = spec.base
     fields: dict[str, object] = {}
@@ -1049,7 +1056,7 @@ def _resolve(
                 v = spec.profile_paths.get(v, v)
             fields[p.name] = v
             src[p.name] = where
-    config = replace(base, **fields) if fields else base  # type: ignore[arg-type]
+    config = base.updated(fields) if fields else base
     overrides = {
         c: {**spec.base_all_cars, **config.car_parameters.get(c, {})}
         for c in config.cars
