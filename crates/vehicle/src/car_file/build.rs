@@ -1,204 +1,22 @@
-//! Evaluating a car file into a [`CarSpec`]: parameters, dimensions, ranges, names.
+//! Building a car file into a [`CarSpec`]: track, coupler, bodies and elements (the
+//! traction is `traction.rs`), with the checks of each entry.
 
 use super::held::check_held;
+use super::scope::{text, Scope};
+use super::traction::build_traction;
 use super::*;
-use crate::car::{Body, DamperCurve, DriveSpec, Element, StopCurve, TrackFlexibility, Traction};
-use crate::quantity::Quantity;
+use crate::car::{Body, DamperCurve, Element, StopCurve, TrackFlexibility};
 use std::collections::HashMap;
 
-/// Evaluates the parameters of a car file lazily, in any order, with overrides.
-pub(super) struct Scope<'a> {
-    file: &'a CarFile,
-    index: HashMap<&'a str, usize>,
-    /// None: not yet evaluated; Some(Err) while being evaluated (a cycle).
-    done: Vec<Option<Result<Quantity, ()>>>,
-    overrides: HashMap<&'a str, f64>,
-}
-
-impl<'a> Scope<'a> {
-    pub(super) fn new(
-        file: &'a CarFile,
-        overrides: &'a [(String, f64)],
-    ) -> Result<Self, CarFileError> {
-        let mut index = HashMap::new();
-        for (i, p) in file.parameters.iter().enumerate() {
-            index.insert(p.name.as_str(), i);
-        }
-        let mut map = HashMap::new();
-        for (name, v) in overrides {
-            let Some(&i) = index.get(name.as_str()) else {
-                return Err(CarFileError {
-                    file: file.file.clone(),
-                    entry: format!("parameter \"{name}\""),
-                    field: None,
-                    message: format!("unknown parameter{}", closest(name, file)),
-                });
-            };
-            check_range(&file.parameters[i], *v).map_err(|m| CarFileError {
-                file: file.file.clone(),
-                entry: format!("parameter \"{name}\""),
-                field: Some("value".into()),
-                message: format!("override {v}: {m}"),
-            })?;
-            map.insert(name.as_str(), *v);
-        }
-        Ok(Self {
-            file,
-            index,
-            done: vec![None; file.parameters.len()],
-            overrides: map,
-        })
-    }
-
-    fn parameter(&mut self, i: usize) -> Result<Quantity, String> {
-        match self.done[i] {
-            Some(Ok(q)) => return Ok(q),
-            Some(Err(())) => {
-                return Err(format!(
-                    "parameter `{}` depends on itself",
-                    self.file.parameters[i].name
-                ))
-            }
-            None => {}
-        }
-        self.done[i] = Some(Err(()));
-        let p = &self.file.parameters[i];
-        let unit = quantity::parse_unit(&p.unit).map_err(|e| format!("`{}`: {e}", p.name))?;
-        let q = if let Some(&v) = self.overrides.get(p.name.as_str()) {
-            Quantity {
-                value: v,
-                dim: Some(unit.dim),
-            }
-        } else {
-            match &p.value {
-                Value::Number(v) => Quantity {
-                    value: unit.to_si(*v),
-                    dim: Some(unit.dim),
-                },
-                Value::Text(t) => {
-                    let q = quantity::evaluate(t, &mut |n| self.lookup(n))
-                        .map_err(|e| format!("`{}`: {e}", p.name))?;
-                    match q.dim {
-                        // A bare number in the parameter's unit.
-                        None => Quantity {
-                            value: unit.to_si(q.value),
-                            dim: Some(unit.dim),
-                        },
-                        Some(d) if p.unit.is_empty() || d == unit.dim => Quantity {
-                            value: q.value,
-                            dim: Some(d),
-                        },
-                        Some(d) => {
-                            return Err(format!(
-                                "`{}` = {t} is in {}, its unit `{}` is {}",
-                                p.name,
-                                quantity::dim_name(d),
-                                p.unit,
-                                quantity::dim_name(unit.dim)
-                            ))
-                        }
-                    }
-                }
-            }
-        };
-        check_range(p, q.value).map_err(|m| format!("`{}` = {}: {m}", p.name, q.value))?;
-        self.done[i] = Some(Ok(q));
-        Ok(q)
-    }
-
-    fn lookup(&mut self, name: &str) -> Result<Quantity, String> {
-        match self.index.get(name) {
-            Some(&i) => self.parameter(i),
-            None => Err(format!(
-                "`{name}` is not a parameter of this file{}",
-                closest(name, self.file)
-            )),
-        }
-    }
-
-    /// Evaluates `v` for a field of dimension `dim`.
-    fn eval(&mut self, v: &Value, dim: Dim) -> Result<f64, String> {
-        let q = match v {
-            Value::Number(x) => return Ok(*x),
-            Value::Text(t) => quantity::evaluate(t, &mut |n| self.lookup(n))?,
-        };
-        match q.dim {
-            Some(d) if d != dim => Err(format!(
-                "`{}` is in {}, the field takes {}",
-                text(v),
-                quantity::dim_name(d),
-                quantity::dim_name(dim)
-            )),
-            _ => Ok(q.value),
-        }
-    }
-}
-
-fn text(v: &Value) -> String {
-    match v {
-        Value::Number(x) => format!("{x:?}"),
-        Value::Text(t) => t.clone(),
-    }
-}
-
-/// ` (did you mean `x`?)` for the parameter nearest to `name`, if one is near.
-fn closest(name: &str, file: &CarFile) -> String {
-    let best = file
-        .parameters
-        .iter()
-        .map(|p| (edit_distance(name, &p.name), &p.name))
-        .min();
-    match best {
-        Some((d, n)) if d <= 2.max(name.len() / 4) => format!(" (did you mean `{n}`?)"),
-        _ if file.parameters.is_empty() => " (the file has no [parameters])".into(),
-        _ => String::new(),
-    }
-}
-
-/// Levenshtein distance of two names.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
-}
-
-fn check_range(p: &Parameter, v: f64) -> Result<(), String> {
-    let ok = v.is_finite()
-        && match p.range {
-            Range::Any => true,
-            Range::Positive => v > 0.0,
-            Range::NonNegative => v >= 0.0,
-        };
-    if ok {
-        Ok(())
-    } else {
-        let rule = match p.range {
-            Range::Any => "finite",
-            Range::Positive => "finite and > 0",
-            Range::NonNegative => "finite and >= 0",
-        };
-        Err(format!("must be {rule}"))
-    }
-}
-
 /// Builds one entry's fields, attaching the entry to errors.
-struct Entry<'s, 'a> {
+pub(super) struct Entry<'s, 'a> {
     scope: &'s mut Scope<'a>,
     file: String,
-    entry: String,
+    pub(super) entry: String,
 }
 
 impl Entry<'_, '_> {
-    fn error(&self, field: &str, message: impl Into<String>) -> CarFileError {
+    pub(super) fn error(&self, field: &str, message: impl Into<String>) -> CarFileError {
         CarFileError {
             file: self.file.clone(),
             entry: self.entry.clone(),
@@ -207,11 +25,11 @@ impl Entry<'_, '_> {
         }
     }
 
-    fn num(&mut self, field: &str, v: &Value, dim: Dim) -> Result<f64, CarFileError> {
+    pub(super) fn num(&mut self, field: &str, v: &Value, dim: Dim) -> Result<f64, CarFileError> {
         self.scope.eval(v, dim).map_err(|m| self.error(field, m))
     }
 
-    fn at_least(
+    pub(super) fn at_least(
         &mut self,
         field: &str,
         v: &Value,
@@ -564,7 +382,7 @@ impl CarFile {
         // Traction.
         let traction = match &self.traction {
             None => None,
-            Some(t) => Some(self.build_traction(&mut e, t, &body_index, &mut bodies)?),
+            Some(t) => Some(build_traction(&mut e, t, &body_index, &mut bodies)?),
         };
         for b in &bodies {
             if matches!(b.kind, BodyKind::Spin { ratio } if ratio.is_nan()) {
@@ -589,144 +407,6 @@ impl CarFile {
         };
         check_held(&self.file, &spec)?;
         Ok(BuiltCar { spec, parameters })
-    }
-
-    fn build_traction(
-        &self,
-        e: &mut Entry<'_, '_>,
-        t: &TractionEntry,
-        index: &HashMap<&str, usize>,
-        bodies: &mut [Body],
-    ) -> Result<Traction, CarFileError> {
-        let gear_err = |e: &Entry<'_, '_>, field: &str, err: railwear_gear::GearError| {
-            e.error(field, err.to_string())
-        };
-        e.entry = "traction.gear".into();
-        let mut g = [0.0; 9];
-        for (k, (name, dim)) in GEAR_FIELDS.iter().enumerate() {
-            g[k] = e.num(name, &t.gear[k], *dim)?;
-        }
-        let gear = railwear_gear::GearPair::new(railwear_gear::GearSpec {
-            z1: t.teeth[0],
-            z2: t.teeth[1],
-            mn: g[0],
-            alpha_n: g[1],
-            beta: g[2],
-            b: g[3],
-            x1: g[4],
-            x2: g[5],
-            hfp: g[6],
-            youngs_modulus: g[7],
-            poisson: g[8],
-        })
-        .map_err(|err| gear_err(e, "z1", err))?;
-        e.entry = "traction.mesh".into();
-        let mut m = [0.0; 3];
-        for (k, (name, dim)) in MESH_FIELDS.iter().enumerate() {
-            m[k] = e.num(name, &t.mesh[k], *dim)?;
-        }
-        e.entry = "traction.motor".into();
-        let mut mo = [0.0; 3];
-        for (k, (name, dim)) in MOTOR_FIELDS.iter().enumerate() {
-            mo[k] = e.num(name, &t.motor[k], *dim)?;
-        }
-        e.entry = "traction.coupling".into();
-        let coupling = railwear_gear::Coupling::new(
-            e.num("stiffness", &t.coupling[0], COUPLING_FIELDS[0].1)?,
-            e.num("damping", &t.coupling[1], COUPLING_FIELDS[1].1)?,
-        )
-        .map_err(|err| gear_err(e, "stiffness", err))?;
-        e.entry = "traction.controller".into();
-        let mut c = [0.0; 3];
-        for (k, (name, dim)) in CONTROLLER_FIELDS.iter().enumerate() {
-            c[k] = e.num(name, &t.controller[k], *dim)?;
-        }
-        let controller = railwear_gear::SpeedController::new(c[0], c[1], c[2])
-            .map_err(|err| gear_err(e, "kp", err))?;
-        e.entry = "traction".into();
-        let mut resistance = [0.0; 3];
-        for (k, dim) in RESISTANCE_DIMS.iter().enumerate() {
-            resistance[k] =
-                e.at_least(&format!("resistance[{k}]"), &t.resistance[k], *dim, false)?;
-        }
-        let ratio = gear.ratio();
-        let mut drives = Vec::new();
-        let mut driven = Vec::new();
-        for (i, d) in t.drives.iter().enumerate() {
-            e.entry = format!("traction.drives[{i}]");
-            let find = |e: &Entry<'_, '_>, field: &str, name: &str| {
-                index
-                    .get(name)
-                    .copied()
-                    .ok_or_else(|| e.error(field, format!("no body `{name}`")))
-            };
-            let wheelset = find(e, "wheelset", &d.wheelset)?;
-            if bodies[wheelset].kind != BodyKind::Wheelset {
-                return Err(e.error(
-                    "wheelset",
-                    format!(
-                        "`{}` is not a wheelset: a drive sits on an axle",
-                        d.wheelset
-                    ),
-                ));
-            }
-            if driven.contains(&wheelset) {
-                return Err(e.error("wheelset", format!("`{}` has two drives", d.wheelset)));
-            }
-            driven.push(wheelset);
-            let rotor = find(e, "rotor", &d.rotor)?;
-            let pinion = find(e, "pinion", &d.pinion)?;
-            for (field, b, name) in [("rotor", rotor, &d.rotor), ("pinion", pinion, &d.pinion)] {
-                match bodies[b].kind {
-                    BodyKind::Spin { ratio: r } if r.is_nan() => {
-                        bodies[b].kind = BodyKind::Spin { ratio }
-                    }
-                    BodyKind::Spin { .. } => {
-                        return Err(e.error(field, format!("`{name}` belongs to another drive")))
-                    }
-                    _ => return Err(e.error(field, format!("`{name}` must be a spin body"))),
-                }
-            }
-            let gearbox = find(e, "gearbox", &d.gearbox)?;
-            if !matches!(bodies[gearbox].kind, BodyKind::AxleBox { wheelset: w, .. } if w == wheelset)
-            {
-                return Err(e.error(
-                    "gearbox",
-                    format!("`{}` must be an axle box on `{}`", d.gearbox, d.wheelset),
-                ));
-            }
-            let motor_housing = find(e, "motor_housing", &d.motor_housing)?;
-            if bodies[motor_housing].kind != BodyKind::Rigid {
-                return Err(e.error(
-                    "motor_housing",
-                    format!("`{}` must be a rigid body", d.motor_housing),
-                ));
-            }
-            let pinion_inertia = bodies[pinion].inertia[1];
-            let gear_inertia = bodies[wheelset].inertia[1];
-            let mesh =
-                railwear_gear::MeshParams::equivalent_mass(&gear, pinion_inertia, gear_inertia)
-                    .and_then(|me| railwear_gear::MeshParams::new(&gear, m[0], m[1], me, m[2]))
-                    .map_err(|err| e.error("mesh", err.to_string()))?;
-            let motor =
-                railwear_gear::TractionMotor::new(mo[0], mo[1], mo[2], bodies[rotor].inertia[1])
-                    .map_err(|err| e.error("motor", err.to_string()))?;
-            drives.push(DriveSpec {
-                wheelset,
-                rotor,
-                pinion,
-                gearbox,
-                motor_housing,
-                mesh,
-                coupling,
-                motor,
-            });
-        }
-        Ok(Traction {
-            drives,
-            controller,
-            resistance,
-        })
     }
 }
 

@@ -47,6 +47,8 @@ mod build;
 mod held;
 mod parse;
 mod render;
+mod scope;
+mod traction;
 
 pub use build::BuiltCar;
 

@@ -1,6 +1,6 @@
 //! Writing a car file back as TOML.
 
-use super::build::Scope;
+use super::scope::Scope;
 use super::*;
 use std::fmt::Write as _;
 
