@@ -98,48 +98,61 @@ pub struct DrivetrainParams {
 const V300: f64 = 300.0 / 3.6;
 
 impl DrivetrainParams {
-    /// Preset: one motored axle of a CRH380A-type motor car at 300 km/h. Sources:
+    /// Preset: one motored axle of a CRH380A-type motor car at 300 km/h, its numbers read
+    /// off the motor car's file ([`crate::preset::MOTOR`], where each has its source): the
+    /// gear pair and mesh, motor, speed controller and coupling of its first drive; the
+    /// inertias of that drive's pinion, wheelset (with its gear wheel) and gearbox
+    /// housing; the housing link's torsional stiffness, `gearbox_link_k` times
+    /// `gearbox_link_arm` squared; the wheel radius; the car's running resistance shared
+    /// by its motored axles. Not taken from the file:
     ///
-    /// * gear: [`GearPair::traction_300kmh`]; half backlash 0.1 mm, mesh damping ratio
-    ///   0.05, tooth friction 0.05 (assumptions, see `railwear.gear`).
-    /// * motor and coupling: [`TractionMotor::crh380a`], [`Coupling::crh380a`].
-    /// * wheelset pitch inertia 123 kg m², mass per axle (carbody 43 862.5 kg, frames
-    ///   2 x 2400 kg, wheelsets 4 x 1850 kg) / 4, wheel radius 0.43 m: reference README
-    ///   "Vehicle (CRH380A-type)", grade C; the gear wheel adds 5 kg m² (assumption).
-    /// * pinion 0.1 kg m² (assumption: a 185 mm x 70 mm steel pinion, 0.06 kg m², plus
-    ///   the coupling half); housing 30 kg m² about the axle (assumption: about 400 kg at
-    ///   0.27 m); link 1.8e6 N m/rad and 2e3 N m s/rad (assumption: a 5e6 N/m rubber-bushed
-    ///   rod at 0.6 m from the axle).
-    /// * wheel–rail: mu 0.3 (assumption, dry rail); curvatures of a 0.43 m wheel
+    /// * the link's damping, 2e3 N m s/rad (assumption): the file's `gearbox_link_c` at
+    ///   the arm gives 2016 N m s/rad; the preset keeps its value, so do its results.
+    /// * the mass per axle and the static wheel load from the file's carbody, 2 frames and
+    ///   the wheelsets without their gearbox (`wheelset_mass`), as the preset had them;
+    ///   the motor car's motors and gearboxes are not in them.
+    /// * wheel–rail (not car data): mu 0.3 (assumption, dry rail); curvatures of the wheel
     ///   on the 60E1 crown radius 300 mm (EN 13674-1), the S1002 tread taken flat across.
-    /// * running resistance: 6.6 kN per motored axle at 300 km/h, twice the paper's
-    ///   3.3 kN mean longitudinal creep force per motor-car wheel; its split into
-    ///   constant, linear and quadratic parts (10 %, 15 %, 75 % at 300 km/h) is an
-    ///   assumption with the aerodynamic part dominating, as usual at this speed.
-    /// * speed controller: kp 1000 N m/(m/s), ki 200 N m/(m s), tracking 1 s
-    ///   (assumption: a closed-loop time constant of about 2 s on the axle's mass).
+    /// * set speed 300 km/h.
     pub fn crh380a() -> Result<Self, GearError> {
-        let r300 = 6.6e3;
-        let car_mass = 43_862.5 + 2.0 * 2400.0 + 4.0 * 1850.0;
+        let car = crate::preset::motor_crh380a_built();
+        let param = |name: &str| match car.parameters.iter().find(|p| p.name == name) {
+            Some(p) => p.value,
+            // The motor car file is tested to build with these (tests/car_files.rs).
+            None => unreachable!("motor.toml has the parameter `{name}`"),
+        };
+        let spec = &car.spec;
+        let Some(tr) = &spec.traction else {
+            unreachable!("motor.toml has traction")
+        };
+        let r0 = spec.wheel_radius;
+        let Some(d) = tr.drives.first() else {
+            unreachable!("motor.toml has drives")
+        };
+        let inertia = |body: usize| spec.bodies[body].inertia[1];
+        let axles = tr.drives.len() as f64;
+        let car_mass =
+            param("carbody_mass") + 2.0 * param("frame_mass") + axles * param("wheelset_mass");
+        let arm = param("gearbox_link_arm");
         Ok(Self {
-            gear: GearPair::traction_300kmh()?,
-            backlash_half_gap: 1e-4,
-            mesh_damping_ratio: 0.05,
-            tooth_friction: 0.05,
-            motor: TractionMotor::crh380a()?,
-            controller: SpeedController::new(1000.0, 200.0, 1.0)?,
-            coupling: Coupling::crh380a()?,
-            pinion_inertia: 0.1,
-            wheelset_inertia: 123.0 + 5.0,
-            housing_inertia: 30.0,
-            housing_stiffness: 1.8e6,
+            gear: tr.gear.clone(),
+            backlash_half_gap: d.mesh.gap(),
+            mesh_damping_ratio: tr.mesh_damping_ratio,
+            tooth_friction: d.mesh.mu(),
+            motor: d.motor,
+            controller: tr.controller,
+            coupling: d.coupling,
+            pinion_inertia: inertia(d.pinion),
+            wheelset_inertia: inertia(d.wheelset),
+            housing_inertia: inertia(d.gearbox),
+            housing_stiffness: param("gearbox_link_k") * arm * arm,
             housing_damping: 2e3,
-            wheel_radius: 0.43,
-            wheel_load: car_mass * 9.81 / 8.0,
+            wheel_radius: r0,
+            wheel_load: car_mass * crate::car::GRAVITY / (2.0 * axles),
             rail_friction: 0.3,
-            contact_curvatures: (0.5 / 0.43, 0.5 / 0.3),
-            axle_mass: car_mass / 4.0,
-            resistance: [0.10 * r300, 0.15 * r300 / V300, 0.75 * r300 / (V300 * V300)],
+            contact_curvatures: (0.5 / r0, 0.5 / 0.3),
+            axle_mass: car_mass / axles,
+            resistance: tr.resistance.map(|r| r / axles),
             drive: MotorDrive::SetSpeed(V300),
             rail_contact: true,
         })

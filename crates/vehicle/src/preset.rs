@@ -5,7 +5,7 @@
 //! override of one changes every entry that uses it ([`CarFile::build`]).
 
 use crate::car::CarSpec;
-use crate::car_file::{CarFile, CarFileError};
+use crate::car_file::{BuiltCar, CarFile, CarFileError};
 
 /// The unpowered car's file: 15 bodies, 50 degrees of freedom.
 pub const UNPOWERED: &str = include_str!(concat!(
@@ -32,9 +32,10 @@ pub fn file(name: &str) -> Option<Result<CarFile, CarFileError>> {
     Some(CarFile::parse(text, &format!("{name}.toml")))
 }
 
-fn build(name: &str) -> CarSpec {
+/// The preset `name` built, with its parameters' values.
+fn built(name: &str) -> BuiltCar {
     match file(name).map(|f| f.and_then(|f| f.build(&[]))) {
-        Some(Ok(car)) => car.spec,
+        Some(Ok(car)) => car,
         // The files are tested to build (tests/car_files.rs).
         _ => unreachable!("the preset file {name}.toml builds"),
     }
@@ -42,10 +43,16 @@ fn build(name: &str) -> CarSpec {
 
 /// The CRH380A-type unpowered car.
 pub fn unpowered_crh380a() -> CarSpec {
-    build("unpowered")
+    built("unpowered").spec
 }
 
 /// The CRH380A-type motor car.
 pub fn motor_crh380a() -> CarSpec {
-    build("motor")
+    built("motor").spec
+}
+
+/// The CRH380A-type motor car with its parameters' values (the drive-train preset reads
+/// both: [`crate::drivetrain::DrivetrainParams::crh380a`]).
+pub fn motor_crh380a_built() -> BuiltCar {
+    built("motor")
 }

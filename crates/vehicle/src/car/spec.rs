@@ -61,6 +61,11 @@ pub struct Traction {
     pub controller: railwear_gear::SpeedController,
     /// Running resistance on the carbody R(v) = r0 + r1 v + r2 v² (N).
     pub resistance: [f64; 3],
+    /// The drives' gear pair, as the car file gives it (each drive's mesh is built from
+    /// it; the standalone drive train takes it: [`crate::drivetrain::DrivetrainParams`]).
+    pub gear: railwear_gear::GearPair,
+    /// The drives' mesh damping ratio (each mesh holds the coefficient it gives).
+    pub mesh_damping_ratio: f64,
 }
 
 /// One body of the car.

@@ -139,5 +139,7 @@ pub(super) fn build_traction(
         drives,
         controller,
         resistance,
+        gear,
+        mesh_damping_ratio: m[1],
     })
 }
