@@ -107,7 +107,7 @@ impl DrivetrainParams {
     /// by its motored axles. Not taken from the file:
     ///
     /// * the link's damping, 2e3 N m s/rad (assumption): the file's `gearbox_link_c` at
-    ///   the arm gives 2016 N m s/rad; the preset keeps its value, so do its results.
+    ///   the arm gives 2016 N m s/rad; 2e3 is kept so that the preset's results stay.
     /// * the mass per axle and the static wheel load from the file's carbody, 2 frames and
     ///   the wheelsets without their gearbox (`wheelset_mass`), as the preset had them;
     ///   the motor car's motors and gearboxes are not in them.
