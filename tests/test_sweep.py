@@ -15,7 +15,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from railwear import analysis, cycle, results, sweep
+from railwear import analysis, cycle, results, sweep, sweep_backends
 from railwear.__main__ import main
 from railwear.errors import InvalidArgumentError, MissingDependencyError, SpecError
 from railwear.sweep_spec import SweepSpec, config_from_json, config_to_json
@@ -672,7 +672,7 @@ def test_an_error_other_than_a_model_error_is_recorded_and_run_again_on_restart(
             raise RuntimeError("something broke")
         return {"status": "done", "max_depth": {"unpowered": 1e-5}, "mileage": {"unpowered": 1e6}}
 
-    monkeypatch.setattr(sweep, "_run_task", task)
+    monkeypatch.setattr(sweep_backends, "_run_task", task)
     s = spec({"base": TINY_BASE, "vary": {"speed": [70.0, 80.0]}})
     r = sweep.run_sweep(s, tmp_path, backend="serial", progress=False, figures=False)
     assert [x.status for x in r.records] == ["error", "done"] and not r.complete

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from railwear.sweep import RunRecord, SweepResult
+    from railwear.sweep_store import RunRecord, SweepResult
 
 __all__ = ["CARS", "Sensitivity", "ranking", "sensitivities", "value_text"]
 

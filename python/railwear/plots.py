@@ -21,7 +21,7 @@ if TYPE_CHECKING:
 
     from railwear.cycle import CycleResult
     from railwear.measured import SpectrumEstimate
-    from railwear.sweep import SweepResult
+    from railwear.sweep_store import SweepResult
     from railwear.track import IrregularitySpectrum
     from railwear.vehicle import Car
 
