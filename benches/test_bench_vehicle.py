@@ -3,11 +3,12 @@
 import pytest
 
 from railwear import track, vehicle
+from railwear.irregularities import generate_irregularities, german_high_speed
 
 
 @pytest.fixture(scope="module")
 def irregularities():
-    return track.generate_irregularities(track.german_high_speed("low"), 2000.0, seed=1)
+    return generate_irregularities(german_high_speed("low"), 2000.0, seed=1)
 
 
 @pytest.fixture(scope="module")

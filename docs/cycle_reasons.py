@@ -23,7 +23,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from railwear import cycle, geometry, profiles, results, track, vehicle
+from railwear import cycle, geometry, irregularities, profiles, results, track, vehicle
 
 CFG = cycle.CycleConfig()
 
@@ -59,7 +59,7 @@ def first_step() -> None:
 
 def _drive(wheel: profiles.Profile, case: track.TrackCase, scale: float) -> vehicle.VehicleResult:
     spectrum = cycle._SPECTRA[CFG.spectrum]()
-    irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=CFG.seed)
+    irr = irregularities.generate_irregularities(spectrum, case.length + 200.0, seed=CFG.seed)
     return vehicle.simulate(
         vehicle.Car.preset("motor"),
         case,

@@ -9,7 +9,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from railwear import cycle, results, track
+from railwear import cycle, irregularities, results, track
 from railwear.errors import InvalidArgumentError
 
 # One car, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m.
@@ -302,10 +302,12 @@ def test_the_irregularity_level_gives_the_papers_tangent_creep_forces():
     # fitted to the first (largest force on any wheel over 2 km, its seed): this checks
     # the fit holds (5 %); the motor car's, on the same statistic, is the check of the
     # dynamics (within 15 %; measured 14.0 kN, +6 %).
-    from railwear import profiles, track, vehicle
+    from railwear import irregularities, profiles, track, vehicle
 
     cfg = cycle.CycleConfig()
-    irr = track.generate_irregularities(track.china_ballastless(), 2200.0, seed=cfg.seed)
+    irr = irregularities.generate_irregularities(
+        irregularities.china_ballastless(), 2200.0, seed=cfg.seed
+    )
     largest = {}
     for car in ("unpowered", "motor"):
         model = vehicle.Car.preset(car)
@@ -410,8 +412,8 @@ def test_a_user_line_and_a_measured_irregularity_record_run_a_short_cycle(tmp_pa
         '[[curve]]\nradius = 4000.0\ncant = 0.13\ntransition = 250.0\nshare = 0.1\nhand = "right"\n'
         "[[curve]]\nradius = 9000.0\ncant = 0.1\ntransition = 200.0\nshare = 0.05\nname = 'wide'\n"
     )
-    spectrum = track.china_ballastless()
-    gen = track.generate_irregularities(spectrum, 1000.0, seed=4).scaled(2.07)
+    spectrum = irregularities.china_ballastless()
+    gen = irregularities.generate_irregularities(spectrum, 1000.0, seed=4).scaled(2.07)
     record = measured.write_irregularities(tmp_path / "record.csv", gen)
     cfg = cycle.CycleConfig(
         cars=("unpowered",),
@@ -514,7 +516,7 @@ def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
     assert info.value.argument == "line"
     short = measured.write_irregularities(
         tmp_path / "short.csv",
-        track.generate_irregularities(track.china_ballastless(), 700.0, seed=1),
+        irregularities.generate_irregularities(irregularities.china_ballastless(), 700.0, seed=1),
     )
     base = cycle.CycleConfig(irregularity_record=str(short))
     with pytest.raises(InvalidArgumentError, match="needs 1047.5 m") as info:

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from railwear import measured, track, vehicle
+from railwear import irregularities, measured, track, vehicle
 from railwear.errors import InputFileError, InvalidArgumentError
 from railwear.measured import MeasuredCase
 from railwear.track import TrackCase
@@ -143,7 +143,7 @@ def test_rail_by_rail_conversion_of_a_record(tmp_path):
     np.testing.assert_allclose(irr.left_lateral, 1e-3 * (2 + 3), rtol=1e-12)  # left rail left
     np.testing.assert_allclose(irr.right_lateral, 1e-3 * (2 - 3), rtol=1e-12)  # right rail right
     np.testing.assert_allclose(irr.cross_level_angle, 4e-3 / 1.5, rtol=1e-12)
-    assert irr.period is None and irr.s[0] == 0 and irr.s[1] == track.DEFAULT_DX
+    assert irr.period is None and irr.s[0] == 0 and irr.s[1] == irregularities.DEFAULT_DX
 
 
 def test_a_record_is_resampled_to_the_step_and_its_units_read(tmp_path):
@@ -225,8 +225,10 @@ def test_a_bad_geometry_record_is_refused_naming_the_file_row_and_column(tmp_pat
 
 
 def test_a_record_covers_a_run_from_its_start_or_is_refused():
-    rec = track.generate_irregularities(track.german_high_speed(), 400.0, seed=2)
-    rec = track.Irregularities(rec.s, rec.vertical, rec.alignment, rec.cross_level, rec.gauge)
+    rec = irregularities.generate_irregularities(irregularities.german_high_speed(), 400.0, seed=2)
+    rec = irregularities.Irregularities(
+        rec.s, rec.vertical, rec.alignment, rec.cross_level, rec.gauge
+    )
     laid = measured.covering(rec, 300.0)
     s = np.linspace(0.0, rec.s[-1], 777)
     np.testing.assert_allclose(laid.at(s).vertical, rec.at(s).vertical, rtol=0, atol=1e-15)
@@ -247,8 +249,8 @@ def octave_edges(shortest, longest):
 
 
 def test_the_spectra_of_a_record_written_and_read_back_match_its_spectrum(tmp_path):
-    spectrum = track.german_high_speed("low")
-    irr = track.generate_irregularities(spectrum, 8192.0, seed=11)
+    spectrum = irregularities.german_high_speed("low")
+    irr = irregularities.generate_irregularities(spectrum, 8192.0, seed=11)
     path = measured.write_irregularities(tmp_path / "record.csv", irr)
     est = measured.estimate_spectra(measured.read_irregularities(path), source=str(path))
     assert est.segment_length == pytest.approx(1000.0) and est.segments == 15
@@ -259,7 +261,7 @@ def test_the_spectra_of_a_record_written_and_read_back_match_its_spectrum(tmp_pa
     # seeds the worst band of the four components was 2.6 to 7.6 % off: 12 % here.
     edges = octave_edges(2.0, 40.0)
     which = np.searchsorted(edges, est.wavenumber, side="right") - 1
-    for c in track.COMPONENTS:
+    for c in irregularities.COMPONENTS:
         _, means = est.band_means(c, edges)
         ref = [spectrum.psd(c, est.wavenumber[which == b]).mean() for b in range(edges.size - 1)]
         np.testing.assert_allclose(means, ref, rtol=0.12, err_msg=c)
@@ -270,8 +272,8 @@ def test_the_spectra_of_a_record_written_and_read_back_match_its_spectrum(tmp_pa
 
 
 def test_the_estimate_refuses_what_it_cannot_use():
-    irr = track.generate_irregularities(track.german_high_speed(), 200.0, seed=1)
-    bent = track.Irregularities(
+    irr = irregularities.generate_irregularities(irregularities.german_high_speed(), 200.0, seed=1)
+    bent = irregularities.Irregularities(
         irr.s**1.01, irr.vertical, irr.alignment, irr.cross_level, irr.gauge
     )
     with pytest.raises(InvalidArgumentError, match="uniform"):
@@ -286,13 +288,16 @@ def test_the_estimate_refuses_what_it_cannot_use():
 def test_the_spectra_figure_is_written(tmp_path):
     from railwear import plots
 
-    irr = track.generate_irregularities(
-        track.china_ballastless(), 4096.0, seed=3, wavelength_range=(2.0, 200.0)
+    irr = irregularities.generate_irregularities(
+        irregularities.china_ballastless(), 4096.0, seed=3, wavelength_range=(2.0, 200.0)
     )
     est = measured.estimate_spectra(irr, source="generated")
     path = plots.irregularity_spectra(
         est,
-        {"TB/T 3352": track.china_ballastless(), "German low": track.german_high_speed()},
+        {
+            "TB/T 3352": irregularities.china_ballastless(),
+            "German low": irregularities.german_high_speed(),
+        },
         tmp_path / "spectra.png",
     )
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -9,9 +9,10 @@ from hypothesis import strategies as st
 from scipy.integrate import cumulative_trapezoid, quad
 from scipy.signal import welch
 
-from railwear import track
+from railwear import irregularities, track
 from railwear.errors import InvalidArgumentError
-from railwear.track import Irregularities, TrackCase
+from railwear.irregularities import Irregularities
+from railwear.track import TrackCase
 
 TWO_PI = 2.0 * math.pi
 
@@ -325,7 +326,7 @@ def test_sample_refuses_nan():
 
 @pytest.mark.parametrize("level", ["low", "high"])
 def test_german_psd_formulas(level):
-    spec = track.german_high_speed(level)
+    spec = irregularities.german_high_speed(level)
     w = np.geomspace(0.01, 10.0, 200)
     for comp in ("vertical", "alignment", "gauge"):
         np.testing.assert_allclose(spec.psd(comp, w), german_reference(comp, w, level), rtol=1e-14)
@@ -344,11 +345,11 @@ def test_german_low_vertical_rms_is_about_2_mm():
     var, _ = quad(lambda w: german_reference("vertical", w), TWO_PI / 80, TWO_PI / 1, limit=200)
     rms = math.sqrt(var)
     assert rms == pytest.approx(2.074e-3, rel=1e-3)  # "about 2 mm" (README)
-    assert track.german_high_speed("low").rms("vertical") == pytest.approx(rms, rel=1e-8)
+    assert irregularities.german_high_speed("low").rms("vertical") == pytest.approx(rms, rel=1e-8)
 
 
 def test_china_units_against_integral_in_mm():
-    spec = track.china_ballastless()
+    spec = irregularities.china_ballastless()
     assert spec.wavelength_range == (2.0, 200.0)
     table = {  # README, typed in again: breakpoints, A, n
         "vertical": (
@@ -386,11 +387,14 @@ def test_china_units_against_integral_in_mm():
 @pytest.mark.parametrize(
     ("call", "argument"),
     [
-        (lambda: track.german_high_speed("medium"), "level"),
-        (lambda: track.german_high_speed("low").psd("twist", 1.0), "component"),
-        (lambda: track.german_high_speed("low").psd("vertical", [1.0, 0.0]), "wavenumber"),
-        (lambda: track.china_ballastless().psd("gauge", math.nan), "wavenumber"),
-        (lambda: track.german_high_speed().rms("vertical", (80.0, 1.0)), "wavelength_range"),
+        (lambda: irregularities.german_high_speed("medium"), "level"),
+        (lambda: irregularities.german_high_speed("low").psd("twist", 1.0), "component"),
+        (lambda: irregularities.german_high_speed("low").psd("vertical", [1.0, 0.0]), "wavenumber"),
+        (lambda: irregularities.china_ballastless().psd("gauge", math.nan), "wavenumber"),
+        (
+            lambda: irregularities.german_high_speed().rms("vertical", (80.0, 1.0)),
+            "wavelength_range",
+        ),
     ],
 )
 def test_spectra_refuse_bad_input(call, argument):
@@ -406,16 +410,18 @@ def test_spectra_refuse_bad_input(call, argument):
 
 @pytest.fixture(scope="module")
 def german_long():
-    return track.generate_irregularities(track.german_high_speed("low"), 20_000.0, seed=7)
+    return irregularities.generate_irregularities(
+        irregularities.german_high_speed("low"), 20_000.0, seed=7
+    )
 
 
 def test_reproducible_with_seed():
-    spec = track.german_high_speed("low")
-    a = track.generate_irregularities(spec, 2000.0, seed=3)
-    b = track.generate_irregularities(spec, 2000.0, seed=3)
-    c = track.generate_irregularities(spec, 2000.0, seed=4)
-    d = track.generate_irregularities(spec, 2000.0, seed=np.random.SeedSequence(3))
-    for comp in track.COMPONENTS:
+    spec = irregularities.german_high_speed("low")
+    a = irregularities.generate_irregularities(spec, 2000.0, seed=3)
+    b = irregularities.generate_irregularities(spec, 2000.0, seed=3)
+    c = irregularities.generate_irregularities(spec, 2000.0, seed=4)
+    d = irregularities.generate_irregularities(spec, 2000.0, seed=np.random.SeedSequence(3))
+    for comp in irregularities.COMPONENTS:
         np.testing.assert_array_equal(getattr(a, comp), getattr(b, comp))
         np.testing.assert_array_equal(getattr(a, comp), getattr(d, comp))
         assert np.max(np.abs(getattr(a, comp) - getattr(c, comp))) > 0.1 * np.std(getattr(a, comp))
@@ -425,9 +431,11 @@ def test_reproducible_with_seed():
 
 
 def test_grid_and_arrays():
-    ir = track.generate_irregularities(track.china_ballastless(), 1000.0, 0.5, seed=1)
+    ir = irregularities.generate_irregularities(
+        irregularities.china_ballastless(), 1000.0, 0.5, seed=1
+    )
     assert ir.s.size == 2001 and ir.s[-1] == 1000.0 and ir.period == 2001 * 0.5
-    for name in (*track.COMPONENTS, "s", "left_vertical", "right_lateral"):
+    for name in (*irregularities.COMPONENTS, "s", "left_vertical", "right_lateral"):
         arr = getattr(ir, name)
         assert arr.dtype == np.float64 and arr.flags.c_contiguous and not arr.flags.writeable
     np.testing.assert_allclose(ir.cross_level_angle, ir.cross_level / 1.5)
@@ -435,18 +443,22 @@ def test_grid_and_arrays():
 
 @pytest.mark.parametrize(
     "spec",
-    [track.german_high_speed("low"), track.german_high_speed("high"), track.china_ballastless()],
+    [
+        irregularities.german_high_speed("low"),
+        irregularities.german_high_speed("high"),
+        irregularities.china_ballastless(),
+    ],
 )
 def test_variance_equals_band_integral(spec):
     band = (2.0, 80.0)
-    variances = {c: [] for c in track.COMPONENTS}
+    variances = {c: [] for c in irregularities.COMPONENTS}
     for seed in range(3):
-        ir = track.generate_irregularities(spec, 6000.0, seed=seed, wavelength_range=band)
-        for c in track.COMPONENTS:
+        ir = irregularities.generate_irregularities(spec, 6000.0, seed=seed, wavelength_range=band)
+        for c in irregularities.COMPONENTS:
             x = getattr(ir, c)
             assert abs(np.mean(x)) < 1e-12
             variances[c].append(np.var(x))
-    for c in track.COMPONENTS:
+    for c in irregularities.COMPONENTS:
         target = spec.variance(c, band)
         assert np.mean(variances[c]) == pytest.approx(target, rel=2e-3), c
 
@@ -457,9 +469,9 @@ def test_german_low_generated_vertical_rms(german_long):
 
 
 def test_welch_matches_target_psd(german_long):
-    spec = track.german_high_speed("low")
+    spec = irregularities.german_high_speed("low")
     dx = 0.25
-    for comp in track.COMPONENTS:
+    for comp in irregularities.COMPONENTS:
         f, p = welch(getattr(german_long, comp), fs=1 / dx, nperseg=4096)
         w = TWO_PI * f[1:]
         p_omega = p[1:] / TWO_PI  # one-sided per (1/m) -> per (rad/m)
@@ -473,11 +485,13 @@ def test_welch_matches_target_psd(german_long):
 
 
 def test_no_energy_outside_band():
-    spec = track.german_high_speed("high")
-    ir = track.generate_irregularities(spec, 3000.0, 0.1, seed=11, wavelength_range=(3.0, 50.0))
+    spec = irregularities.german_high_speed("high")
+    ir = irregularities.generate_irregularities(
+        spec, 3000.0, 0.1, seed=11, wavelength_range=(3.0, 50.0)
+    )
     n = ir.s.size
     w = TWO_PI * np.fft.rfftfreq(n, d=0.1)
-    for comp in track.COMPONENTS:
+    for comp in irregularities.COMPONENTS:
         power = np.abs(np.fft.rfft(getattr(ir, comp))) ** 2
         inside = (w >= TWO_PI / 50) & (w <= TWO_PI / 3)
         assert power[~inside].max() < 1e-20 * power[inside].max()
@@ -485,7 +499,7 @@ def test_no_energy_outside_band():
 
 
 def test_close_to_gaussian(german_long):
-    for comp in track.COMPONENTS:
+    for comp in irregularities.COMPONENTS:
         x = getattr(german_long, comp)
         z = (x - x.mean()) / x.std()
         assert abs(np.mean(z**3)) < 0.2
@@ -493,7 +507,9 @@ def test_close_to_gaussian(german_long):
 
 
 def test_rails_from_components():
-    ir = track.generate_irregularities(track.german_high_speed("low"), 500.0, seed=5)
+    ir = irregularities.generate_irregularities(
+        irregularities.german_high_speed("low"), 500.0, seed=5
+    )
     np.testing.assert_allclose(ir.left_vertical - ir.right_vertical, ir.cross_level, atol=1e-18)
     np.testing.assert_allclose(0.5 * (ir.left_vertical + ir.right_vertical), ir.vertical)
     np.testing.assert_allclose(ir.left_lateral - ir.right_lateral, ir.gauge, atol=1e-18)
@@ -508,7 +524,9 @@ def test_rails_from_components():
 
 
 def test_at_interpolates_and_wraps():
-    ir = track.generate_irregularities(track.german_high_speed("low"), 400.0, seed=2)
+    ir = irregularities.generate_irregularities(
+        irregularities.german_high_speed("low"), 400.0, seed=2
+    )
     np.testing.assert_allclose(ir.at(ir.s[10:20]).vertical, ir.vertical[10:20], rtol=1e-14)
     mid = ir.at([0.5 * (ir.s[3] + ir.s[4])])
     assert mid.gauge[0] == pytest.approx(0.5 * (ir.gauge[3] + ir.gauge[4]))
@@ -530,7 +548,7 @@ def test_at_interpolates_and_wraps():
 def test_zero_track():
     z = Irregularities.zero(100.0, 0.5)
     assert z.s.size == 201 and z.s[-1] == 100.0
-    for name in (*track.COMPONENTS, "left_vertical", "right_vertical", "left_lateral"):
+    for name in (*irregularities.COMPONENTS, "left_vertical", "right_vertical", "left_lateral"):
         np.testing.assert_array_equal(getattr(z, name), 0.0)
     np.testing.assert_array_equal(z.at([3.2, 250.0]).vertical, 0.0)
     assert Irregularities.zero(10.0).s.size == 41
@@ -538,7 +556,7 @@ def test_zero_track():
 
 def test_scaled_multiplies_every_component_and_the_psd_by_its_square(german_long):
     half = german_long.scaled(0.5)
-    for name in (*track.COMPONENTS, "left_vertical", "right_lateral"):
+    for name in (*irregularities.COMPONENTS, "left_vertical", "right_lateral"):
         np.testing.assert_allclose(getattr(half, name), 0.5 * getattr(german_long, name))
     assert half.period == german_long.period
     ratio = np.var(half.vertical) / np.var(german_long.vertical)
@@ -572,7 +590,7 @@ def test_scaled_multiplies_every_component_and_the_psd_by_its_square(german_long
 )
 def test_generate_refuses_bad_input(kwargs, argument):
     args = {
-        "spectrum": track.german_high_speed("low"),
+        "spectrum": irregularities.german_high_speed("low"),
         "length": 500.0,
         "dx": 0.25,
         "seed": 1,
@@ -580,7 +598,7 @@ def test_generate_refuses_bad_input(kwargs, argument):
         **kwargs,
     }
     with pytest.raises(InvalidArgumentError, match=argument) as e:
-        track.generate_irregularities(
+        irregularities.generate_irregularities(
             args["spectrum"],
             args["length"],
             args["dx"],

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from railwear import track, vehicle
+from railwear import irregularities, track, vehicle
 from railwear.errors import InvalidArgumentError, SimulationError
 
 CAR = vehicle.Car.preset("unpowered")
@@ -67,7 +67,9 @@ def test_unpowered_car_has_no_mean_longitudinal_creep_force():
 
 
 def test_irregular_track_is_reproducible_and_loads_vary():
-    irr = track.generate_irregularities(track.german_high_speed("low"), 1000.0, seed=7)
+    irr = irregularities.generate_irregularities(
+        irregularities.german_high_speed("low"), 1000.0, seed=7
+    )
     a = vehicle.simulate(CAR, length=150.0, irregularities=irr)
     b = vehicle.simulate(CAR, length=150.0, irregularities=irr)
     np.testing.assert_array_equal(a.normal, b.normal)
@@ -142,7 +144,9 @@ def test_traction_balances_running_resistance(motor_run):
 
 
 def test_multirate_drive_integration_matches_single_rate():
-    irr = track.generate_irregularities(track.german_high_speed("low"), 1000.0, seed=3)
+    irr = irregularities.generate_irregularities(
+        irregularities.german_high_speed("low"), 1000.0, seed=3
+    )
     kw = dict(length=60.0, irregularities=irr, output_rate=500)
     single = vehicle.simulate(MOTOR, dt=1e-5, drive_step=None, **kw)
     # At the cycle's drive step (measured: 1.3, 3.1, 4.9 and 2.0 %; VALIDATION.md).
@@ -192,7 +196,9 @@ def test_critical_speed_is_above_300_kmh():
 
 
 def test_adaptive_integrator_agrees_with_rk4():
-    irr = track.generate_irregularities(track.german_high_speed("low"), 1000.0, seed=3)
+    irr = irregularities.generate_irregularities(
+        irregularities.german_high_speed("low"), 1000.0, seed=3
+    )
     # RK4 at 4e-4 s (wheel-load std 4.3 % from 1e-4 s on the worst wheel of this short
     # window; 5.0 % at the default 6.7e-4 s).
     a = vehicle.simulate(CAR, length=120.0, irregularities=irr, dt=4e-4)
@@ -213,7 +219,9 @@ def test_tightest_paper_curve_with_irregularities(kind):
     # R 3000 m, 150 mm cant at 300 km/h (1.3 m/s2 unbalanced): flange-side two-point
     # contact on the outer wheels, the run completes and the outer rail carries the load.
     case = next(c for c in track.paper_cases() if c.name == "R3000")
-    irr = track.generate_irregularities(track.german_high_speed("low"), 2000.0, seed=2)
+    irr = irregularities.generate_irregularities(
+        irregularities.german_high_speed("low"), 2000.0, seed=2
+    )
     car = vehicle.Car.preset(kind)
     r = vehicle.simulate(car, case.shortened(600.0), irregularities=irr, output_rate=200)
     curve = r.position > case.shortened(600.0).length - 150.0

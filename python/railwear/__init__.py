@@ -3,12 +3,13 @@
 Pipeline stages, one module each: ``profiles`` (wheel and rail profiles), ``geometry``
 (wheelset-track contact geometry, equivalent conicity), ``contact`` (Hertz, Kalker,
 FASTSIM), ``gear`` (the traction transmission: gear mesh element, motor, drive train),
-``track`` (track cases and irregularities), ``line`` (a line as data: its curves and
+``track`` (track cases: their design geometry), ``irregularities`` (track
+irregularity spectra and generated series), ``line`` (a line as data: its curves and
 their shares), ``measured`` (a recording car's geometry and irregularity records),
 ``vehicle`` (the cars on the track); wear, cycle and results follow.
 """
 
-from railwear import contact, errors, gear, geometry, profiles, track, vehicle
+from railwear import contact, errors, gear, geometry, irregularities, profiles, track, vehicle
 from railwear._core import __version__
 
 __all__ = [
@@ -17,6 +18,7 @@ __all__ = [
     "errors",
     "gear",
     "geometry",
+    "irregularities",
     "profiles",
     "track",
     "vehicle",

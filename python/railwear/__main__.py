@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railwear import _cli, contact, gear, geometry, plots, profiles, track, vehicle
+from railwear import _cli, contact, gear, geometry, irregularities, plots, profiles, track, vehicle
 from railwear.errors import RailwearError
 from railwear.materials import DRY_FRICTION, STEEL_POISSON, STEEL_SHEAR_MODULUS
 
@@ -462,7 +462,9 @@ def _calibrate(args: argparse.Namespace) -> int:
 
 def _vehicle_demo(out: Path) -> None:
     case = track.paper_cases()[1].shortened(900.0)
-    irr = track.generate_irregularities(track.german_high_speed("low"), 2000.0, seed=1)
+    irr = irregularities.generate_irregularities(
+        irregularities.german_high_speed("low"), 2000.0, seed=1
+    )
     print(
         f"cars on {case.name}, {case.superelevation * 1e3:.0f} mm cant, "
         "at 300 km/h, German low-interference irregularities:"

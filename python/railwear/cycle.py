@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from railwear import calibrate, geometry, measured, profiles, track, vehicle, wear
+from railwear import calibrate, geometry, irregularities, measured, profiles, vehicle, wear
 from railwear.errors import InvalidArgumentError, ProfileError, RailwearError, WorkerError
 from railwear.line import Case, Line, case_data, case_from_data
 from railwear.profiles import Profile
@@ -354,10 +354,10 @@ class CycleConfig:
             measured.covering(measured.load_record(record), longest.length, source=record)
 
 
-_SPECTRA: dict[str, Callable[[], track.IrregularitySpectrum]] = {
-    "german-low": lambda: track.german_high_speed("low"),
-    "german-high": lambda: track.german_high_speed("high"),
-    "china": track.china_ballastless,
+_SPECTRA: dict[str, Callable[[], irregularities.IrregularitySpectrum]] = {
+    "german-low": lambda: irregularities.german_high_speed("low"),
+    "german-high": lambda: irregularities.german_high_speed("high"),
+    "china": irregularities.china_ballastless,
 }
 
 
@@ -472,7 +472,7 @@ def simulate_case(
     """
     if cfg.irregularity_record is None:
         spectrum = _SPECTRA[cfg.spectrum]()
-        irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=cfg.seed)
+        irr = irregularities.generate_irregularities(spectrum, case.length + 200.0, seed=cfg.seed)
         irr = irr.scaled(cfg.irregularity_scale)
     else:
         record = measured.load_record(cfg.irregularity_record)

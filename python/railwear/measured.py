@@ -14,7 +14,7 @@ Geometry (:func:`read_geometry` -> :class:`MeasuredCase`)
     cut-off :data:`DEFAULT_CUTOFF`): a recording car's curvature holds the alignment's
     long waves, which the runs add as irregularities.
 
-Irregularities (:func:`read_irregularities` -> :class:`railwear.track.Irregularities`)
+Irregularities (:func:`read_irregularities` -> :class:`railwear.irregularities.Irregularities`)
     ``distance`` [m, km]; ``level`` (longitudinal level, aliases ``longitudinal level``,
     ``vertical``), ``alignment`` (alias ``lateral``), ``cross level`` (alias
     ``crosslevel``), ``gauge`` (the gauge **deviation** from nominal, alias ``gauge
@@ -32,7 +32,7 @@ Irregularities (:func:`read_irregularities` -> :class:`railwear.track.Irregulari
 One file may hold both kinds (a combined export): each reader skips the other's columns.
 
 :func:`estimate_spectra` estimates a record's PSDs (Welch) in the units and wavenumber
-convention of :meth:`railwear.track.IrregularitySpectrum.psd`, to set against the
+convention of :meth:`railwear.irregularities.IrregularitySpectrum.psd`, to set against the
 built-in spectra (:func:`railwear.plots.irregularity_spectra`).
 """
 
@@ -52,11 +52,9 @@ from scipy.signal import welch
 from railwear import _tables
 from railwear._args import finite_array
 from railwear.errors import InvalidArgumentError
+from railwear.irregularities import COMPONENTS, DEFAULT_DX, Irregularities
 from railwear.track import (
-    COMPONENTS,
-    DEFAULT_DX,
     RAIL_SPACING,
-    Irregularities,
     TrackSample,
     _check_entries,
     _linear_sample,
@@ -499,7 +497,7 @@ def read_irregularities(path: str | os.PathLike[str], *, dx: float = DEFAULT_DX)
     path
         The CSV file.
     dx
-        Grid step, m (default :data:`railwear.track.DEFAULT_DX`, the step of generated
+        Grid step, m (default :data:`railwear.irregularities.DEFAULT_DX`, the step of generated
         irregularities).
 
     Returns
@@ -659,7 +657,7 @@ def load_record(path: str | os.PathLike[str], dx: float = DEFAULT_DX) -> Irregul
 class SpectrumEstimate:
     """PSDs estimated from a record (:func:`estimate_spectra`).
 
-    Same convention as :meth:`railwear.track.IrregularitySpectrum.psd`: one-sided in
+    Same convention as :meth:`railwear.irregularities.IrregularitySpectrum.psd`: one-sided in
     angular wavenumber, m^2/(rad/m), cross level as the rail height difference.
 
     Attributes
@@ -695,7 +693,7 @@ class SpectrumEstimate:
         Parameters
         ----------
         component
-            As :meth:`railwear.track.IrregularitySpectrum.psd`.
+            As :meth:`railwear.irregularities.IrregularitySpectrum.psd`.
         edges
             Increasing band edges, rad/m; a bin belongs to the band its wavenumber falls
             in (left edge included).

@@ -20,9 +20,9 @@ if TYPE_CHECKING:
     from collections.abc import Mapping
 
     from railwear.cycle import CycleResult
+    from railwear.irregularities import IrregularitySpectrum
     from railwear.measured import SpectrumEstimate
     from railwear.sweep_store import SweepResult
-    from railwear.track import IrregularitySpectrum
     from railwear.vehicle import Car
 
 __all__ = [
@@ -654,7 +654,7 @@ def irregularity_spectra(
         The file written.
 
     """
-    from railwear.track import COMPONENTS
+    from railwear.irregularities import COMPONENTS
 
     names = {
         "vertical": "longitudinal level",

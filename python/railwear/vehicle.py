@@ -4,8 +4,9 @@ The models are built and integrated in Rust (crate ``railwear-vehicle``): bodies
 track-following frames, suspension force elements (linear springs and bushings, dampers
 with series stiffness and blow-off, bump stops, anti-roll bars, traction rods), elastic
 wheel-rail normal contact on a contact table built from the profiles, Hertz ellipses and
-the fast creep law, fixed-step RK4. Python prepares the track (design geometry and
-irregularities from :mod:`railwear.track`) and passes it in bulk.
+the fast creep law, fixed-step RK4. Python prepares the track (design geometry from
+:mod:`railwear.track`, irregularities from :mod:`railwear.irregularities`) and passes it
+in bulk.
 
 Conventions: x forward, y left, z up; per wheel arrays have the wheel axis ordered front
 wheelset first, left then right (wheel ``2 w`` is the left wheel of wheelset ``w``); each
@@ -31,9 +32,10 @@ from scipy.interpolate import CubicSpline
 from railwear import _core, geometry, profiles
 from railwear._args import scalar
 from railwear.errors import CarFileError, InvalidArgumentError, SimulationError
+from railwear.irregularities import Irregularities
 from railwear.materials import DRY_FRICTION
 from railwear.profiles import Profile
-from railwear.track import Irregularities, TrackCase
+from railwear.track import TrackCase
 
 __all__ = [
     "DEFAULT_DT",
