@@ -404,7 +404,7 @@ def test_table_1_written_as_a_line_file_gives_the_default_cycle_to_the_last_bit(
 
 
 def test_a_user_line_and_a_measured_irregularity_record_run_a_short_cycle(tmp_path, monkeypatch):
-    from railwear import measured
+    from railwear import irregularity_records
 
     line = tmp_path / "line.toml"
     line.write_text(
@@ -414,7 +414,7 @@ def test_a_user_line_and_a_measured_irregularity_record_run_a_short_cycle(tmp_pa
     )
     spectrum = irregularities.china_ballastless()
     gen = irregularities.generate_irregularities(spectrum, 1000.0, seed=4).scaled(2.07)
-    record = measured.write_irregularities(tmp_path / "record.csv", gen)
+    record = irregularity_records.write_irregularities(tmp_path / "record.csv", gen)
     cfg = cycle.CycleConfig(
         cars=("unpowered",),
         total_distance=1500e3,
@@ -503,7 +503,7 @@ def test_a_measured_geometry_file_runs_the_cycle_as_a_line(tmp_path):
 def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
     from dataclasses import replace
 
-    from railwear import measured
+    from railwear import irregularity_records
     from railwear.errors import InputFileError
 
     bad = tmp_path / "bad.toml"
@@ -514,7 +514,7 @@ def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
     with pytest.raises(InvalidArgumentError) as info:
         cycle.CycleConfig(line=3.0).validate()  # type: ignore[arg-type]
     assert info.value.argument == "line"
-    short = measured.write_irregularities(
+    short = irregularity_records.write_irregularities(
         tmp_path / "short.csv",
         irregularities.generate_irregularities(irregularities.china_ballastless(), 700.0, seed=1),
     )

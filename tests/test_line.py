@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from railwear import irregularities, line, measured, track
+from railwear import irregularities, irregularity_records, line, measured, track
 from railwear.errors import InputFileError, InvalidArgumentError
 from railwear.line import Curve, Line, MeasuredSection
 
@@ -336,7 +336,7 @@ def test_the_example_record_runs_with_the_example_line_and_the_papers():
     from railwear import cycle
 
     record = EXAMPLES / "irregularity-record-example.csv"
-    irr = measured.read_irregularities(record)
+    irr = irregularity_records.read_irregularities(record)
     assert irr.s[-1] == pytest.approx(1300.0) and irr.s[1] == irregularities.DEFAULT_DX
     for ln in (None, str(EXAMPLES / "line-example.toml")):
         cycle.CycleConfig(line=ln, irregularity_record=str(record)).validate()

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from railwear import irregularities, measured, track, vehicle
+from railwear import irregularities, irregularity_records, measured, track, vehicle
 from railwear.errors import InputFileError, InvalidArgumentError
 from railwear.measured import MeasuredCase
 from railwear.track import TrackCase
@@ -137,7 +137,7 @@ def irregularity_csv(
 def test_rail_by_rail_conversion_of_a_record(tmp_path):
     # Level 1, alignment 2, cross level 4 (left rail higher), gauge 6 (wider), in mm.
     rows = [(d, 1.0, 2.0, 4.0, 6.0) for d in np.arange(0.0, 10.0, 0.5)]
-    irr = measured.read_irregularities(irregularity_csv(tmp_path / "r.csv", rows))
+    irr = irregularity_records.read_irregularities(irregularity_csv(tmp_path / "r.csv", rows))
     np.testing.assert_allclose(irr.left_vertical, 1e-3 * (1 + 2), rtol=1e-12)
     np.testing.assert_allclose(irr.right_vertical, 1e-3 * (1 - 2), rtol=1e-12)
     np.testing.assert_allclose(irr.left_lateral, 1e-3 * (2 + 3), rtol=1e-12)  # left rail left
@@ -149,10 +149,10 @@ def test_rail_by_rail_conversion_of_a_record(tmp_path):
 def test_a_record_is_resampled_to_the_step_and_its_units_read(tmp_path):
     d = np.arange(100.0, 150.0, 0.5)  # starts at 100 m: s = 0 there
     rows = [(x, 0.1 * x, -0.2 * x, 0.0, 0.05 * x) for x in d]
-    mm = measured.read_irregularities(irregularity_csv(tmp_path / "mm.csv", rows))
+    mm = irregularity_records.read_irregularities(irregularity_csv(tmp_path / "mm.csv", rows))
     rows_m = [(x / 1e3, 1e-4 * x, -2e-4 * x, 0.0, 5e-5 * x) for x in d]
     head = "Distance [km],Longitudinal_level [m],alignment [m],cross-level [m],gauge [m]"
-    m = measured.read_irregularities(irregularity_csv(tmp_path / "m.csv", rows_m, head))
+    m = irregularity_records.read_irregularities(irregularity_csv(tmp_path / "m.csv", rows_m, head))
     s = np.arange(0.0, 49.5 + 1e-9, 0.25)
     np.testing.assert_allclose(mm.s, s)
     np.testing.assert_allclose(mm.vertical, 1e-4 * (s + 100), rtol=1e-12)  # linear: exact
@@ -191,7 +191,7 @@ def test_a_bad_record_is_refused_naming_the_file_row_and_column(
 ):
     p = irregularity_csv(tmp_path / "bad.csv", rows, head)
     with pytest.raises(InputFileError, match=words) as e:
-        measured.read_irregularities(p)
+        irregularity_records.read_irregularities(p)
     assert e.value.path == str(p) and e.value.row == row and e.value.column == column
     assert str(e.value).startswith(str(p) + (f", row {row}" if row else ""))
 
@@ -229,7 +229,7 @@ def test_a_record_covers_a_run_from_its_start_or_is_refused():
     rec = irregularities.Irregularities(
         rec.s, rec.vertical, rec.alignment, rec.cross_level, rec.gauge
     )
-    laid = measured.covering(rec, 300.0)
+    laid = irregularity_records.covering(rec, 300.0)
     s = np.linspace(0.0, rec.s[-1], 777)
     np.testing.assert_allclose(laid.at(s).vertical, rec.at(s).vertical, rtol=0, atol=1e-15)
     # The run samples 22 m before its start and after its end: the end values hold there.
@@ -237,7 +237,7 @@ def test_a_record_covers_a_run_from_its_start_or_is_refused():
     assert laid.at([rec.s[-1] + 22.0]).alignment[0] == rec.alignment[-1]
     assert laid.s[1] - laid.s[0] == pytest.approx(rec.s[1] - rec.s[0])
     with pytest.raises(InvalidArgumentError, match="needs 405 m"):
-        measured.covering(rec, 380.0, source="rec.csv")
+        irregularity_records.covering(rec, 380.0, source="rec.csv")
 
 
 # -- spectra ---------------------------------------------------------------------------
@@ -251,8 +251,10 @@ def octave_edges(shortest, longest):
 def test_the_spectra_of_a_record_written_and_read_back_match_its_spectrum(tmp_path):
     spectrum = irregularities.german_high_speed("low")
     irr = irregularities.generate_irregularities(spectrum, 8192.0, seed=11)
-    path = measured.write_irregularities(tmp_path / "record.csv", irr)
-    est = measured.estimate_spectra(measured.read_irregularities(path), source=str(path))
+    path = irregularity_records.write_irregularities(tmp_path / "record.csv", irr)
+    est = irregularity_records.estimate_spectra(
+        irregularity_records.read_irregularities(path), source=str(path)
+    )
     assert est.segment_length == pytest.approx(1000.0) and est.segments == 15
     assert est.wavelength_range == (1.0, 250.0)
     # Octave bands from 2 to 40 m: inside the estimate's band and a factor 2 inside the
@@ -277,10 +279,10 @@ def test_the_estimate_refuses_what_it_cannot_use():
         irr.s**1.01, irr.vertical, irr.alignment, irr.cross_level, irr.gauge
     )
     with pytest.raises(InvalidArgumentError, match="uniform"):
-        measured.estimate_spectra(bent)
+        irregularity_records.estimate_spectra(bent)
     with pytest.raises(InvalidArgumentError, match="segment_length"):
-        measured.estimate_spectra(irr, segment_length=1.0)
-    est = measured.estimate_spectra(irr)
+        irregularity_records.estimate_spectra(irr, segment_length=1.0)
+    est = irregularity_records.estimate_spectra(irr)
     with pytest.raises(InvalidArgumentError, match="component"):
         est.band_means("twist", [0.1, 1.0])
 
@@ -291,7 +293,7 @@ def test_the_spectra_figure_is_written(tmp_path):
     irr = irregularities.generate_irregularities(
         irregularities.china_ballastless(), 4096.0, seed=3, wavelength_range=(2.0, 200.0)
     )
-    est = measured.estimate_spectra(irr, source="generated")
+    est = irregularity_records.estimate_spectra(irr, source="generated")
     path = plots.irregularity_spectra(
         est,
         {

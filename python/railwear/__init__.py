@@ -5,8 +5,10 @@ Pipeline stages, one module each: ``profiles`` (wheel and rail profiles), ``geom
 FASTSIM), ``gear`` (the traction transmission: gear mesh element, motor, drive train),
 ``track`` (track cases: their design geometry), ``irregularities`` (track
 irregularity spectra and generated series), ``line`` (a line as data: its curves and
-their shares), ``measured`` (a recording car's geometry and irregularity records),
-``vehicle`` (the cars on the track); wear, cycle and results follow.
+their shares), ``measured`` (a recording car's geometry records), ``irregularity_records``
+(its irregularity records and their spectra), ``vehicle`` (the cars on the track); wear,
+cycle and results follow; sweeps run the cycle many times (``sweep`` with ``sweep_spec``,
+``sweep_backends``, ``sweep_store``, ``sweep_report``).
 """
 
 from railwear import contact, errors, gear, geometry, irregularities, profiles, track, vehicle

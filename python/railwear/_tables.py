@@ -1,6 +1,7 @@
 """CSV tables whose header gives each column's unit (private to the file readers).
 
-One format for every CSV that :mod:`railwear.line` and :mod:`railwear.measured` read:
+One format for every CSV that :mod:`railwear.line`, :mod:`railwear.measured` and
+:mod:`railwear.irregularity_records` read:
 
 - comma-separated; lines that are empty or start with ``#`` are skipped (comments);
 - the first other line is the header: one name per column, a quantity's name followed

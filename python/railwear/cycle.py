@@ -34,7 +34,15 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from railwear import calibrate, geometry, irregularities, measured, profiles, vehicle, wear
+from railwear import (
+    calibrate,
+    geometry,
+    irregularities,
+    irregularity_records,
+    profiles,
+    vehicle,
+    wear,
+)
 from railwear.errors import InvalidArgumentError, ProfileError, RailwearError, WorkerError
 from railwear.line import Case, Line, case_data, case_from_data
 from railwear.profiles import Profile
@@ -110,7 +118,8 @@ class CycleConfig:
         line file, TOML or CSV, or a measured geometry record (:meth:`Line.read`; the
         format in :mod:`railwear.line`).
     irregularity_record
-        A measured irregularity record (CSV, :func:`railwear.measured.read_irregularities`)
+        A measured irregularity record (CSV,
+        :func:`railwear.irregularity_records.read_irregularities`)
         to run instead of the irregularities drawn from ``spectrum``: every case runs on
         it from its start, as measured (``spectrum``, ``seed`` and ``irregularity_scale``
         then do not apply; the scale must stay at its default). It must span the longest
@@ -351,7 +360,9 @@ class CycleConfig:
                     argument="irregularity_scale",
                 )
             longest = max(cases, key=lambda c: c.length)
-            measured.covering(measured.load_record(record), longest.length, source=record)
+            irregularity_records.covering(
+                irregularity_records.load_record(record), longest.length, source=record
+            )
 
 
 _SPECTRA: dict[str, Callable[[], irregularities.IrregularitySpectrum]] = {
@@ -475,8 +486,8 @@ def simulate_case(
         irr = irregularities.generate_irregularities(spectrum, case.length + 200.0, seed=cfg.seed)
         irr = irr.scaled(cfg.irregularity_scale)
     else:
-        record = measured.load_record(cfg.irregularity_record)
-        irr = measured.covering(record, case.length, source=cfg.irregularity_record)
+        record = irregularity_records.load_record(cfg.irregularity_record)
+        irr = irregularity_records.covering(record, case.length, source=cfg.irregularity_record)
     return vehicle.simulate(
         car,
         case,

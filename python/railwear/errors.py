@@ -79,9 +79,10 @@ class SpecError(InvalidArgumentError):
 class InputFileError(InvalidArgumentError):
     """A data file (a line, a measured geometry or irregularity record) cannot be used.
 
-    Raised by the readers of :mod:`railwear.line` and :mod:`railwear.measured`. The
-    message starts with where the problem is: the file, then the row (CSV: the 1-based
-    line of the file, the header being row 1) and the column or key, e.g.
+    Raised by the readers of :mod:`railwear.line`, :mod:`railwear.measured` and
+    :mod:`railwear.irregularity_records`. The message starts with where the problem is:
+    the file, then the row (CSV: the 1-based line of the file, the header being row 1)
+    and the column or key, e.g.
     ``line.csv, row 4, column "cant [mm]": ...`` or ``line.toml, key curve[2].radius: ...``.
 
     Parameters

@@ -21,7 +21,7 @@ if TYPE_CHECKING:
 
     from railwear.cycle import CycleResult
     from railwear.irregularities import IrregularitySpectrum
-    from railwear.measured import SpectrumEstimate
+    from railwear.irregularity_records import SpectrumEstimate
     from railwear.sweep_store import SweepResult
     from railwear.vehicle import Car
 
@@ -640,7 +640,7 @@ def irregularity_spectra(
     Parameters
     ----------
     estimate
-        From :func:`railwear.measured.estimate_spectra`.
+        From :func:`railwear.irregularity_records.estimate_spectra`.
     spectra
         Label -> spectrum to compare with (e.g. ``{"TB/T 3352": china_ballastless()}``).
     path
