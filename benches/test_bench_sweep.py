@@ -22,9 +22,9 @@ LARGE = {
         "samples": 100,
         "seed": 1,
         "method": "latin-hypercube",
-        "friction": {"dist": "uniform", "low": 0.25, "high": 0.45},
+        "track.friction": {"dist": "uniform", "low": 0.25, "high": 0.45},
         "car": {"primary_kx": {"dist": "truncnormal", "mean": 1.468e7, "std": 2e6, "low": 8e6}},
-        "irregularity_scale": {"dist": "lognormal", "median": 1.0, "sigma": 0.25},
+        "track.irregularity_scale": {"dist": "lognormal", "median": 1.0, "sigma": 0.25},
     },
 }
 
@@ -41,7 +41,13 @@ def finished():
     records = []
     for r in spec.runs():
         v = r.values
-        d = 1e-4 * v["speed"] / 80 * v["irregularity_scale"] * (1 + 0.02 * rng.standard_normal())
+        d = (
+            1e-4
+            * v["speed"]
+            / 80
+            * v["track.irregularity_scale"]
+            * (1 + 0.02 * rng.standard_normal())
+        )
         records.append(
             sweep.RunRecord(
                 r.index,
@@ -59,4 +65,4 @@ def finished():
 
 def test_summary_and_sensitivities_of_1800_runs(benchmark, finished):
     text = benchmark.pedantic(sweep.summary_markdown, args=(finished,), rounds=3, iterations=1)
-    assert "| 1 | irregularity_scale |" in text or "| 1 | speed |" in text
+    assert "| 1 | track.irregularity_scale |" in text or "| 1 | speed |" in text

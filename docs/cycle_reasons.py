@@ -23,7 +23,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from railwear import config, cycle, geometry, profiles, results, track, vehicle
+from railwear import config, cycle, geometry, irregularities, profiles, results, track, vehicle
 
 CFG = config.Cycle()
 
@@ -59,7 +59,7 @@ def first_step() -> None:
 
 def _drive(wheel: profiles.Profile, case: track.TrackCase, scale: float) -> vehicle.VehicleResult:
     spectrum = config.SPECTRA[CFG.track.spectrum]()
-    irr = track.generate_irregularities(spectrum, case.length + 200.0, seed=CFG.track.seed)
+    irr = irregularities.generate_irregularities(spectrum, case.length + 200.0, seed=CFG.track.seed)
     return vehicle.simulate(
         vehicle.Car.preset("motor"),
         case,

@@ -9,7 +9,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from railwear import config, cycle, results, store, track
+from railwear import config, cycle, irregularities, results, store, track
 from railwear.errors import InvalidArgumentError
 
 # One car, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m.
@@ -315,10 +315,12 @@ def test_the_irregularity_level_gives_the_papers_tangent_creep_forces():
     # fitted to the first (largest force on any wheel over 2 km, its seed): this checks
     # the fit holds (5 %); the motor car's, on the same statistic, is the check of the
     # dynamics (within 15 %; measured 14.0 kN, +6 %).
-    from railwear import profiles, track, vehicle
+    from railwear import irregularities, profiles, track, vehicle
 
     cfg = config.Cycle()
-    irr = track.generate_irregularities(track.china_ballastless(), 2200.0, seed=cfg.track.seed)
+    irr = irregularities.generate_irregularities(
+        irregularities.china_ballastless(), 2200.0, seed=cfg.track.seed
+    )
     largest = {}
     for car in ("unpowered", "motor"):
         model = vehicle.Car.preset(car)
@@ -417,7 +419,7 @@ def test_table_1_written_as_a_line_file_gives_the_default_cycle_to_the_last_bit(
 
 
 def test_a_user_line_and_a_measured_irregularity_record_run_a_short_cycle(tmp_path, monkeypatch):
-    from railwear import measured
+    from railwear import irregularity_records
 
     line = tmp_path / "line.toml"
     line.write_text(
@@ -425,9 +427,9 @@ def test_a_user_line_and_a_measured_irregularity_record_run_a_short_cycle(tmp_pa
         '[[curve]]\nradius = 4000.0\ncant = 0.13\ntransition = 250.0\nshare = 0.1\nhand = "right"\n'
         "[[curve]]\nradius = 9000.0\ncant = 0.1\ntransition = 200.0\nshare = 0.05\nname = 'wide'\n"
     )
-    spectrum = track.china_ballastless()
-    gen = track.generate_irregularities(spectrum, 1000.0, seed=4).scaled(2.07)
-    record = measured.write_irregularities(tmp_path / "record.csv", gen)
+    spectrum = irregularities.china_ballastless()
+    gen = irregularities.generate_irregularities(spectrum, 1000.0, seed=4).scaled(2.07)
+    record = irregularity_records.write_irregularities(tmp_path / "record.csv", gen)
     cfg = config.Cycle(
         cars=("unpowered",),
         total_distance=1500e3,
@@ -518,7 +520,7 @@ def test_a_measured_geometry_file_runs_the_cycle_as_a_line(tmp_path):
 
 def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
 
-    from railwear import measured
+    from railwear import irregularity_records
     from railwear.errors import InputFileError
 
     bad = tmp_path / "bad.toml"
@@ -529,9 +531,9 @@ def test_a_bad_line_or_record_is_named_by_validate(tmp_path):
     with pytest.raises(InvalidArgumentError) as info:
         config.Cycle(line=3.0).validate()  # type: ignore[arg-type]
     assert info.value.argument == "line"
-    short = measured.write_irregularities(
+    short = irregularity_records.write_irregularities(
         tmp_path / "short.csv",
-        track.generate_irregularities(track.china_ballastless(), 700.0, seed=1),
+        irregularities.generate_irregularities(irregularities.china_ballastless(), 700.0, seed=1),
     )
     base = config.Cycle(track=config.Track(irregularity_record=str(short)))
     with pytest.raises(InvalidArgumentError, match="needs 1047.5 m") as info:

@@ -15,10 +15,11 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from railwear import analysis, results, store, sweep
+from railwear import analysis, results, store, sweep, sweep_backends
 from railwear.__main__ import main
 from railwear.errors import InvalidArgumentError, MissingDependencyError, SpecError
-from railwear.sweep_spec import SweepSpec, config_from_json, config_to_json
+from railwear.sweep_parameters import config_from_json, config_to_json
+from railwear.sweep_spec import SweepSpec
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 WHEEL_FILE = Path(__file__).parent / "data" / "profiles" / "MBench_S1002_v3.prw"
@@ -709,7 +710,7 @@ def test_an_error_other_than_a_model_error_is_recorded_and_run_again_on_restart(
             raise RuntimeError("something broke")
         return {"status": "done", "max_depth": {"unpowered": 1e-5}, "mileage": {"unpowered": 1e6}}
 
-    monkeypatch.setattr(sweep, "_run_task", task)
+    monkeypatch.setattr(sweep_backends, "_run_task", task)
     s = spec({"base": TINY_BASE, "vary": {"speed": [70.0, 80.0]}})
     r = sweep.run_sweep(s, tmp_path, backend="serial", progress=False, figures=False)
     assert [x.status for x in r.records] == ["error", "done"] and not r.complete

@@ -27,8 +27,15 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from railwear import geometry, measured, track, vehicle, wear
+from railwear import geometry, irregularity_records, vehicle, wear
 from railwear.errors import InvalidArgumentError
+from railwear.irregularities import (
+    Irregularities,
+    IrregularitySpectrum,
+    china_ballastless,
+    generate_irregularities,
+    german_high_speed,
+)
 from railwear.line import Case, Line
 
 __all__ = [
@@ -52,10 +59,10 @@ __all__ = [
 #: through the two) is the default (VALIDATION.md, "Calibration").
 FIELD_WEAR_SCALE = 0.0417
 #: Irregularity spectra by name.
-SPECTRA: dict[str, Callable[[], track.IrregularitySpectrum]] = {
-    "german-low": lambda: track.german_high_speed("low"),
-    "german-high": lambda: track.german_high_speed("high"),
-    "china": track.china_ballastless,
+SPECTRA: dict[str, Callable[[], IrregularitySpectrum]] = {
+    "german-low": lambda: german_high_speed("low"),
+    "german-high": lambda: german_high_speed("high"),
+    "china": china_ballastless,
 }
 
 
@@ -96,12 +103,12 @@ class Track:
         series' lengths differ with the cases', so the realisations differ from case to
         case (the paper ran one measured set); every step repeats the same ones.
     irregularity_record
-        A measured irregularity record (CSV, :func:`railwear.measured.read_irregularities`)
-        to run instead of the irregularities drawn from ``spectrum``: every case runs on
-        it from its start, as measured (``spectrum``, ``seed`` and ``irregularity_scale``
-        then do not apply; the scale must stay at its default). It must span the longest
-        case and 25 m more. Each run reads it (once per process): a pool on other
-        machines needs the path there.
+        A measured irregularity record (CSV,
+        :func:`railwear.irregularity_records.read_irregularities`) to run instead of the
+        irregularities drawn from ``spectrum``: every case runs on it from its start, as
+        measured (``spectrum``, ``seed`` and ``irregularity_scale`` then do not apply; the
+        scale must stay at its default). It must span the longest case and 25 m more. Each
+        run reads it (once per process): a pool on other machines needs the path there.
 
     """
 
@@ -113,7 +120,7 @@ class Track:
     seed: int = 1
     irregularity_record: str | None = None
 
-    def irregularities(self, length: float) -> track.Irregularities:
+    def irregularities(self, length: float) -> Irregularities:
         """Return the irregularities a run over a case of ``length`` m meets.
 
         Drawn from the spectrum over the case's length and 200 m more, or the measured
@@ -121,10 +128,10 @@ class Track:
         """
         if self.irregularity_record is None:
             spectrum = SPECTRA[self.spectrum]()
-            irr = track.generate_irregularities(spectrum, length + 200.0, seed=self.seed)
+            irr = generate_irregularities(spectrum, length + 200.0, seed=self.seed)
             return irr.scaled(self.irregularity_scale)
-        record = measured.load_record(self.irregularity_record)
-        return measured.covering(record, length, source=self.irregularity_record)
+        record = irregularity_records.load_record(self.irregularity_record)
+        return irregularity_records.covering(record, length, source=self.irregularity_record)
 
 
 @dataclass(frozen=True)
@@ -493,7 +500,9 @@ class Cycle:
                 )
             longest = max(cases, key=lambda c: c.length)
             try:
-                measured.covering(measured.load_record(record), longest.length, source=record)
+                irregularity_records.covering(
+                    irregularity_records.load_record(record), longest.length, source=record
+                )
             except InvalidArgumentError as exc:
                 if exc.argument != "irregularity_record":
                     raise  # a file error, named with its row and column

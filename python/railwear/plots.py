@@ -19,10 +19,10 @@ from railwear.results import PAPER  # noqa: E402
 if TYPE_CHECKING:
     from collections.abc import Mapping
 
-    from railwear.measured import SpectrumEstimate
+    from railwear.irregularities import IrregularitySpectrum
+    from railwear.irregularity_records import SpectrumEstimate
     from railwear.results import CycleResult
-    from railwear.sweep import SweepResult
-    from railwear.track import IrregularitySpectrum
+    from railwear.sweep_store import SweepResult
     from railwear.vehicle import Car
 
 __all__ = [
@@ -640,7 +640,7 @@ def irregularity_spectra(
     Parameters
     ----------
     estimate
-        From :func:`railwear.measured.estimate_spectra`.
+        From :func:`railwear.irregularity_records.estimate_spectra`.
     spectra
         Label -> spectrum to compare with (e.g. ``{"TB/T 3352": china_ballastless()}``).
     path
@@ -654,7 +654,7 @@ def irregularity_spectra(
         The file written.
 
     """
-    from railwear.track import COMPONENTS
+    from railwear.irregularities import COMPONENTS
 
     names = {
         "vertical": "longitudinal level",

@@ -1,0 +1,531 @@
+"""What a sweep sets and runs: its parameters, distributions and runs, and their checks.
+
+A sweep (:mod:`railwear.sweep_spec`) sets fields of the :class:`railwear.config.Cycle`
+and car parameters (:class:`Parameter`), listed or sampled from stated distributions
+(:class:`Distribution`, :class:`MonteCarlo`), and expands into runs (:class:`Run`), each
+identified by a hash of its resolved configuration (:func:`identity`, :func:`run_id`).
+This module also holds the checks of single values: a TOML value converted to a field's
+type, a profile, a car parameter in range; each failure is a
+:class:`railwear.errors.SpecError` that starts with the spec's field. Apart from the
+spec's reading and expansion, so that the sweep's store and backends use these types
+without the parser.
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import hashlib
+import json
+import math
+import types
+import typing
+import zlib
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from railwear import profiles, vehicle
+from railwear.config import FLAT_FIELDS, GROUPS, Cycle
+from railwear.errors import InvalidArgumentError, ProfileError, SpecError
+from railwear.profiles import Profile
+
+__all__ = [
+    "CAR_PREFIXES",
+    "DISTRIBUTIONS",
+    "PROFILE_FIELDS",
+    "Distribution",
+    "MonteCarlo",
+    "Parameter",
+    "Run",
+    "config_from_json",
+    "config_to_json",
+    "identity",
+    "profile_digest",
+    "run_id",
+]
+
+FloatArray = npt.NDArray[np.float64]
+
+
+#: Prefixes of car parameters: one car, or ``car`` for every car of the run's ``cars``.
+CAR_PREFIXES = ("motor", "unpowered", "car")
+
+
+#: Distributions of ``[monte_carlo]`` and their keys (truncnormal: ``low`` and/or ``high``).
+DISTRIBUTIONS = {
+    "normal": ("mean", "std"),
+    "uniform": ("low", "high"),
+    "lognormal": ("median", "sigma"),
+    "truncnormal": ("mean", "std", "low", "high"),
+}
+
+
+#: Fields of the Cycle that name a profile (a built-in or a file), and the profile's kind.
+PROFILE_FIELDS = {"wheel_profile": "wheel", "track.rail_profile": "rail"}
+
+
+_HINTS = Cycle.fields()
+
+
+_FIELDS = tuple(_HINTS)
+
+
+@functools.cache
+def _preset_parameters() -> dict[str, tuple[str, ...]]:
+    """Return the parameter names of each built-in car's file."""
+    return {c: tuple(vehicle.Car.preset(c).parameters()) for c in vehicle.PRESETS}
+
+
+def _car_parameter_names() -> tuple[str, ...]:
+    """Every parameter name of the built-in cars (each once, in file order)."""
+    return tuple(dict.fromkeys(n for names in _preset_parameters().values() for n in names))
+
+
+def _cars_with(name: str, cars: Sequence[str]) -> tuple[str, ...]:
+    """Return the cars among ``cars`` that have the parameter ``name``.
+
+    Built-in cars are looked up in their files; cars from other files are assumed to
+    have it (their run checks).
+    """
+    table = _preset_parameters()
+    return tuple(c for c in cars if c not in table or name in table[c])
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A parameter a sweep sets: a field of the Cycle or a car parameter.
+
+    Attributes
+    ----------
+    key
+        Its name in the spec and the results: ``"speed"``, ``"wear.scale"``,
+        ``"motor.yaw_damper_c1"``, ``"car.primary_kx"`` (every car); ``"track.seed"`` for
+        the seeds.
+    kind
+        ``"field"`` or ``"car"``.
+    name
+        The field's dotted path, or the car parameter.
+    car
+        For a car parameter: ``"motor"``, ``"unpowered"`` or ``"car"``.
+
+    """
+
+    key: str
+    kind: Literal["field", "car"]
+    name: str
+    car: str | None = None
+
+    @property
+    def hint(self) -> object:
+        """The type the parameter's values have (car parameters: float)."""
+        return _HINTS[self.name] if self.kind == "field" else float
+
+    def cars(self, run_cars: Sequence[str]) -> tuple[str, ...]:
+        """Return the cars a car parameter applies to in a run with ``run_cars``."""
+        if self.car == "car":
+            # Every car of the run whose file has the parameter (a motor car's drive
+            # parameters do not apply to an unpowered car).
+            return _cars_with(self.name, run_cars)
+        return (self.car,) if self.car else ()
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """A stated distribution of a Monte Carlo parameter.
+
+    Attributes
+    ----------
+    dist
+        ``"normal"`` (``mean``, ``std``), ``"uniform"`` (``low``, ``high``),
+        ``"lognormal"`` (``median``, ``sigma``: the standard deviation of the logarithm)
+        or ``"truncnormal"`` (``mean``, ``std`` of the normal before truncation, and
+        ``low`` and/or ``high``).
+    params
+        The distribution's numbers by key.
+
+    """
+
+    dist: str
+    params: Mapping[str, float]
+
+    def frozen(self) -> Any:
+        """Return the distribution as a frozen :mod:`scipy.stats` distribution."""
+        from scipy import stats
+
+        p = self.params
+        if self.dist == "normal":
+            return stats.norm(loc=p["mean"], scale=p["std"])
+        if self.dist == "uniform":
+            return stats.uniform(loc=p["low"], scale=p["high"] - p["low"])
+        if self.dist == "lognormal":
+            return stats.lognorm(s=p["sigma"], scale=p["median"])
+        lo = (p.get("low", -math.inf) - p["mean"]) / p["std"]
+        hi = (p.get("high", math.inf) - p["mean"]) / p["std"]
+        return stats.truncnorm(lo, hi, loc=p["mean"], scale=p["std"])
+
+    def ppf(self, u: npt.ArrayLike) -> FloatArray:
+        """Return the quantiles at probabilities ``u`` (inverse-CDF sampling)."""
+        return np.asarray(self.frozen().ppf(u), dtype=np.float64)
+
+    def describe(self) -> str:
+        """Return the distribution as text, e.g. ``normal(mean=1, std=0.1)``."""
+        return f"{self.dist}(" + ", ".join(f"{k}={v:g}" for k, v in self.params.items()) + ")"
+
+
+@dataclass(frozen=True)
+class MonteCarlo:
+    """The ``[monte_carlo]`` table: how many samples of which distributions.
+
+    Attributes
+    ----------
+    samples
+        Number of samples.
+    seed
+        Seed of the sampling (numpy Generator).
+    method
+        ``"random"`` (independent draws) or ``"latin-hypercube"`` (one draw in each of
+        ``samples`` equal-probability strata per parameter, strata paired at random).
+    distributions
+        By parameter.
+
+    """
+
+    samples: int
+    seed: int
+    method: str
+    distributions: Mapping[Parameter, Distribution]
+
+    def sample(self) -> dict[Parameter, FloatArray]:
+        """Return ``samples`` values per parameter, reproducibly.
+
+        Each parameter has its own Generator, seeded by ``seed`` and the CRC-32 of its
+        key: its samples do not depend on which other parameters are sampled.
+        """
+        out = {}
+        n = self.samples
+        for p, d in self.distributions.items():
+            rng = np.random.default_rng([self.seed, zlib.crc32(p.key.encode())])
+            if self.method == "latin-hypercube":
+                u = (rng.permutation(n) + rng.random(n)) / n
+            else:
+                u = rng.random(n)
+            # random() lies in [0, 1): keep the quantile finite at 0.
+            u = np.where(u > 0.0, u, np.nextafter(0.0, 1.0))
+            out[p] = d.ppf(u)
+        return out
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of a sweep: a fully resolved cycle.
+
+    Attributes
+    ----------
+    index
+        Position in the sweep (0-based).
+    id
+        Stable id: a hash of ``identity``.
+    config
+        The cycle (profile files as absolute paths).
+    identity
+        The configuration as JSON data, the profiles by the SHA-256 of their points.
+    wheel_profile, rail_profile
+        The new wheel profile and the rail profile, read once (their points go with the
+        tasks).
+    values
+        The varied parameters' values by key (``[vary]``, ``"track.seed"`` from the seeds,
+        ``[monte_carlo]``), in the spec's order.
+    sample
+        Monte Carlo sample index, or None.
+
+    """
+
+    index: int
+    id: str
+    config: Cycle
+    identity: Mapping[str, Any] = field(repr=False, compare=False)
+    wheel_profile: Profile | None = field(repr=False, compare=False)
+    rail_profile: Profile | None = field(default=None, repr=False, compare=False)
+    values: Mapping[str, object] = field(default_factory=dict)
+    sample: int | None = None
+
+
+def config_to_json(config: Cycle) -> dict[str, Any]:
+    """Return the cycle as JSON-ready data (:meth:`Cycle.to_dict`)."""
+    return json.loads(json.dumps(config.to_dict()))
+
+
+def config_from_json(data: Mapping[str, Any]) -> Cycle:
+    """Rebuild a Cycle from :func:`config_to_json`'s data (:meth:`Cycle.from_dict`)."""
+    return Cycle.from_dict(data)
+
+
+def profile_digest(profile: Profile) -> str:
+    """Return ``sha256:<hex>`` of a profile's kind and points."""
+    h = hashlib.sha256(profile.kind.encode())
+    h.update(np.ascontiguousarray(profile.y, dtype="<f8").tobytes())
+    h.update(np.ascontiguousarray(profile.z, dtype="<f8").tobytes())
+    return "sha256:" + h.hexdigest()
+
+
+def identity(config: Cycle, profs: Mapping[str, Profile]) -> dict[str, Any]:
+    """Return the data a run's id hashes: the configuration, profiles by their points."""
+    data = config_to_json(config)
+    for name, prof in profs.items():
+        data[name] = profile_digest(prof)
+    return data
+
+
+def run_id(ident: Mapping[str, Any]) -> str:
+    """Return the stable id of a run from its :func:`identity`."""
+    text = json.dumps(ident, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _fail(path: str, message: str) -> SpecError:
+    return SpecError(f"{path}: {message}", field=path)
+
+
+def _is_float_hint(hint: object) -> bool:
+    if hint is float:
+        return True
+    args = typing.get_args(hint)
+    return _is_union(hint) and float in args and all(a in (float, type(None)) for a in args)
+
+
+def _is_union(hint: object) -> bool:
+    return isinstance(hint, types.UnionType) or typing.get_origin(hint) is typing.Union
+
+
+def _text(value: object) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, tuple):
+        return "+".join(str(v) for v in value)
+    return "none" if value is None else str(value)
+
+
+def _type_name(value: object) -> str:
+    return f"{value!r}" if isinstance(value, str) else f"{value!r} ({type(value).__name__})"
+
+
+def _convert(path: str, hint: object, value: object) -> object:
+    """Return a TOML value as the type ``hint``, or raise SpecError naming ``path``."""
+    if _is_union(hint):
+        args = typing.get_args(hint)
+        if type(None) in args and isinstance(value, str) and value.lower() == "none":
+            return None
+        others = [a for a in args if a is not type(None)]
+        if len(others) == 1:
+            return _convert(path, others[0], value)
+        return value
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return _raise(path, f"must be a number, not {_type_name(value)}")
+        if not math.isfinite(value):
+            return _raise(path, f"must be a finite number, not {value!r}")
+        return float(value)
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            return _raise(path, f"must be an integer, not {_type_name(value)}")
+        return value
+    if hint is bool:
+        if not isinstance(value, bool):
+            return _raise(path, f"must be true or false, not {_type_name(value)}")
+        return value
+    if hint is str:
+        if not isinstance(value, str):
+            return _raise(path, f"must be a string, not {_type_name(value)}")
+        return value
+    origin = typing.get_origin(hint)
+    if origin is tuple:
+        args = typing.get_args(hint)
+        item = args[0] if args else object
+        if isinstance(value, str):
+            value = [value]
+        if not isinstance(value, list):
+            return _raise(path, f"must be a list, not {_type_name(value)}")
+        return tuple(_convert(f"{path}[{i}]", item, v) for i, v in enumerate(value))
+    return value
+
+
+def _raise(path: str, message: str) -> typing.NoReturn:
+    raise _fail(path, message)
+
+
+def _did_you_mean(name: str, choices: Sequence[str], prefix: str = "") -> str:
+    close = difflib.get_close_matches(name, choices, n=1)
+    return f" (did you mean {prefix}{close[0]}?)" if close else ""
+
+
+def _check_table(path: str, value: object) -> Mapping[str, Any]:
+    if not isinstance(value, Mapping):
+        raise _fail(path, f"must be a table, not {_type_name(value)}")
+    return value
+
+
+def _check_car_value(path: str, name: str, value: float, car: str = "car") -> None:
+    """Check ``value`` of the car parameter ``name`` in the built-in car ``car``.
+
+    For ``"car"``, in every built-in car that has it.
+    """
+    cars = _cars_with(name, vehicle.PRESETS) if car == "car" else (car,)
+    try:
+        for c in cars:
+            if c in vehicle.PRESETS:
+                vehicle.Car.preset(c, {name: value})
+    except InvalidArgumentError as exc:
+        raise _fail(path, str(exc)) from exc
+
+
+def _profile_value(path: str, value: str, kind: str, base_dir: Path) -> tuple[str, Profile]:
+    """Return a profile field's value for the cycle, and the profile; or raise SpecError.
+
+    A file (a profile suffix or a folder in the value, as for
+    :func:`railwear.profiles.resolve`) relative to the spec becomes an absolute path.
+    """
+    text = value
+    if profiles.names_a_file(value):
+        file = Path(value)
+        text = str(file if file.is_absolute() else (base_dir / file).resolve())
+        if not Path(text).is_file():
+            raise _fail(path, f"no profile file {text}")
+    try:
+        prof = _resolve_profile(text)
+    except ProfileError as exc:
+        raise _fail(path, str(exc)) from exc
+    if prof.kind != kind:
+        raise _fail(path, f"{value!r} is a {prof.kind} profile, not a {kind}")
+    return text, prof
+
+
+@functools.lru_cache(maxsize=64)
+def _resolve_profile(text: str) -> Profile:
+    return profiles.resolve(text)
+
+
+def _parse_distribution(path: str, value: object) -> Distribution:
+    if not isinstance(value, Mapping):
+        raise _fail(
+            path,
+            f'must be a distribution such as {{dist = "normal", mean = ..., std = ...}}, not '
+            f"{_type_name(value)}",
+        )
+    if "dist" not in value:
+        raise _fail(f"{path}.dist", f"missing ({', '.join(DISTRIBUTIONS)})")
+    dist = _convert(f"{path}.dist", str, value["dist"])
+    if dist not in DISTRIBUTIONS:
+        raise _fail(f"{path}.dist", f"unknown distribution {dist!r} ({', '.join(DISTRIBUTIONS)})")
+    keys = DISTRIBUTIONS[dist]  # type: ignore[index]
+    params: dict[str, float] = {}
+    for k, v in value.items():
+        if k == "dist":
+            continue
+        if k not in keys:
+            raise _fail(f"{path}.{k}", f"unknown key for a {dist} distribution ({', '.join(keys)})")
+        params[k] = float(_convert(f"{path}.{k}", float, v))  # type: ignore[arg-type]
+    required = ("mean", "std") if dist == "truncnormal" else keys
+    for k in required:
+        if k not in params:
+            raise _fail(
+                f"{path}.{k}", f"missing (a {dist} distribution needs {' and '.join(required)})"
+            )
+    for k in ("std", "sigma", "median"):
+        if k in params and not params[k] > 0:
+            raise _fail(f"{path}.{k}", f"must be > 0, got {params[k]:g}")
+    if dist == "truncnormal" and "low" not in params and "high" not in params:
+        raise _fail(path, "a truncnormal distribution needs low, high or both")
+    if "low" in params and "high" in params and not params["high"] > params["low"]:
+        raise _fail(f"{path}.high", f"must be > low ({params['low']:g}), got {params['high']:g}")
+    d = Distribution(dist, params)  # type: ignore[arg-type]
+    if dist == "truncnormal":
+        from scipy.special import ndtr
+
+        lo = (params.get("low", -math.inf) - params["mean"]) / params["std"]
+        hi = (params.get("high", math.inf) - params["mean"]) / params["std"]
+        if min(ndtr(hi) - ndtr(lo), ndtr(-lo) - ndtr(-hi)) < 1e-9:
+            raise _fail(path, "the interval low..high holds almost none of the normal distribution")
+    return d
+
+
+def _classify(path: str, parts: Sequence[str], where: str) -> Parameter:
+    """Return the parameter a (dotted) key names, or raise SpecError naming ``path``."""
+    if len(parts) == 2 and parts[0] in CAR_PREFIXES:
+        car, name = parts
+        names = _car_parameter_names()
+        if name not in names:
+            hint = _did_you_mean(name, names, f"{car}.")
+            raise _fail(
+                path,
+                f"unknown parameter{hint}; the car parameters are listed by "
+                "railwear.vehicle.Car.preset(name).parameter_table()",
+            )
+        return Parameter(".".join(parts), "car", name, car)
+    if len(parts) == 1:
+        name = parts[0]
+        if name == "car_parameters":
+            raise _fail(path, "set car parameters as motor.NAME, unpowered.NAME or car.NAME")
+        if name in _car_parameter_names():
+            raise _fail(
+                path,
+                f"unknown parameter: {name} is a car parameter, write motor.{name}, "
+                f"unpowered.{name} or car.{name} (both cars)",
+            )
+        if name in FLAT_FIELDS:
+            raise _fail(path, f"unknown parameter: {name} is now {FLAT_FIELDS[name]}")
+    dotted = ".".join(parts)
+    if dotted in _FIELDS:
+        return Parameter(dotted, "field", dotted)
+    if parts[0] in GROUPS:
+        hint = _did_you_mean(dotted, _FIELDS)
+        raise _fail(path, f"unknown field{hint}; {parts[0]} has {_part_fields(parts[0])}")
+    if len(parts) == 1:
+        hint = _did_you_mean(dotted, _FIELDS)
+        raise _fail(
+            path,
+            f"unknown parameter{hint}; {where} takes the Cycle's fields (track., wear. and "
+            "numerics. for its parts) and car parameters as motor.NAME, unpowered.NAME or "
+            "car.NAME",
+        )
+    raise _fail(
+        path, "unknown parameter; car parameters are written motor.NAME, unpowered.NAME or car.NAME"
+    )
+
+
+def _part_fields(part: str) -> str:
+    return ", ".join(k.split(".", 1)[1] for k in _FIELDS if k.startswith(part + "."))
+
+
+def _flatten(
+    table: Mapping[str, Any], prefix: str, leaf: Callable[[Mapping[str, Any]], bool]
+) -> Iterator[tuple[str, list[str], Any]]:
+    """Yield ``(path, parts, value)`` for the entries of a table, car tables opened."""
+    for key, value in table.items():
+        parts = key.split(".")
+        # A car's table or a part's ([vary.wear] or wear = {...}); a part's field given as
+        # a dotted key holds its value (a distribution table in [monte_carlo]).
+        opens = parts[0] in CAR_PREFIXES or (parts[0] in GROUPS and len(parts) == 1)
+        if isinstance(value, Mapping) and not leaf(value) and opens:
+            if len(parts) != 1:
+                raise _fail(f"{prefix}.{key}", "unknown parameter")
+            for sub, v in value.items():
+                yield f"{prefix}.{key}.{sub}", [key, *sub.split(".")], v
+        else:
+            yield f"{prefix}.{key}", parts, value
+
+
+def _values_text(values: Mapping[str, object]) -> str:
+    return ", ".join(f"{k} = {_text(v)}" for k, v in values.items()) or "the base"
+
+
+def _overlaps(p: Parameter, q: Parameter, cars: Sequence[str]) -> bool:
+    if p.kind != q.kind or p.name != q.name:
+        return False
+    if p.kind != "car":
+        return True
+    return bool(set(p.cars(cars)) & set(q.cars(cars))) or "car" in (p.car, q.car)
