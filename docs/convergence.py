@@ -47,7 +47,7 @@ def _with_dt(dt: float, kind: str | None = None) -> None:
     """
 
     def simulate(car: vehicle.Car, *args: object, **kwargs: object) -> vehicle.VehicleResult:
-        if kind is None or car.kind == kind:
+        if kind is None or car.label == kind:
             kwargs["dt"] = dt
         return _SIMULATE(car, *args, **kwargs)  # type: ignore[arg-type]
 
