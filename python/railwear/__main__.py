@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from railwear import _cli, contact, gear, geometry, irregularities, plots, profiles, track, vehicle
 from railwear.errors import RailwearError
@@ -269,6 +270,12 @@ def _default_scale() -> str:
     return f"{FIELD_WEAR_SCALE:g}"
 
 
+def _array(values: npt.NDArray[np.float64] | float) -> npt.NDArray[np.float64]:
+    """Return a result of array input, which is an array (not the float of scalar input)."""
+    assert isinstance(values, np.ndarray)
+    return values
+
+
 def _contact_demo(out: Path) -> None:
     # Tread contact: the wheel's profile is nearly straight across, so the relative
     # curvatures come from the wheel radius (x) and the rail crown (y).
@@ -298,33 +305,35 @@ def _contact_demo(out: Path) -> None:
         (5e-4, 5e-4, 0.1),
         (0, 0, 1.0),
     ]:
-        r = contact.fastsim(h.a, h.b, WHEEL_LOAD, (xi, eta, phi))
+        r = contact.fastsim(float(h.a), float(h.b), WHEEL_LOAD, (xi, eta, phi))
         f = contact.creep_forces_fast(h.a, h.b, WHEEL_LOAD, xi, eta, phi)
         print(
             f"  {xi:9.1e} {eta:9.1e} {phi:8.2f} | {r.fx / 1e3:8.2f} {r.fy / 1e3:8.2f} "
             f"{r.mz:8.1f} | {f.fx / 1e3:7.2f} {f.fy / 1e3:7.2f}"
         )
 
-    xi = np.linspace(0.0, 4e-3, 201)
+    xis = np.linspace(0.0, 4e-3, 201)
     mu_n = DRY_FRICTION * WHEEL_LOAD
-    zeros = np.zeros_like(xi)
+    zeros = np.zeros_like(xis)
     curves = {
-        "FASTSIM 40x40, parabolic bound": contact.fastsim_batch(
-            h.a, h.b, WHEEL_LOAD, xi, zeros, zeros, nx=40, ny=40
-        ).fx,
-        "FASTSIM 40x40, elliptic bound": contact.fastsim_batch(
-            h.a, h.b, WHEEL_LOAD, xi, zeros, zeros, nx=40, ny=40, traction_bound="elliptic"
-        ).fx,
-        "fast law (FASTSIM table)": contact.creep_forces_fast(
-            h.a, h.b, WHEEL_LOAD, xi, zeros, zeros
-        ).fx,
-        "with spin 0.5 rad/m (FASTSIM)": contact.fastsim_batch(
-            h.a, h.b, WHEEL_LOAD, xi, zeros, zeros + 0.5, nx=40, ny=40
-        ).fx,
-        "Kalker linear theory": -STEEL_SHEAR_MODULUS * h.a * h.b * k.c11 * xi,
+        "FASTSIM 40x40, parabolic bound": _array(
+            contact.fastsim_batch(h.a, h.b, WHEEL_LOAD, xis, zeros, zeros, nx=40, ny=40).fx
+        ),
+        "FASTSIM 40x40, elliptic bound": _array(
+            contact.fastsim_batch(
+                h.a, h.b, WHEEL_LOAD, xis, zeros, zeros, nx=40, ny=40, traction_bound="elliptic"
+            ).fx
+        ),
+        "fast law (FASTSIM table)": _array(
+            contact.creep_forces_fast(h.a, h.b, WHEEL_LOAD, xis, zeros, zeros).fx
+        ),
+        "with spin 0.5 rad/m (FASTSIM)": _array(
+            contact.fastsim_batch(h.a, h.b, WHEEL_LOAD, xis, zeros, zeros + 0.5, nx=40, ny=40).fx
+        ),
+        "Kalker linear theory": _array(-STEEL_SHEAR_MODULUS * h.a * h.b * k.c11 * xis),
     }
     png = plots.creep_force_curves(
-        xi,
+        xis,
         curves,
         mu_n,
         out / "creep_force_curves.png",

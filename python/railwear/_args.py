@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numbers
+from collections.abc import Iterable
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -47,7 +49,8 @@ def grid_size(name: str, n: object) -> int:
 def creepages(value: object) -> tuple[float, float, float]:
     """Return ``(xi, eta, phi)`` as floats, or raise InvalidArgumentError naming them."""
     try:
-        xi, eta, phi = (float(c) for c in value)  # type: ignore[union-attr]
+        # A value that is not three numbers raises the TypeError or ValueError below.
+        xi, eta, phi = (float(c) for c in cast(Iterable[Any], value))
     except (TypeError, ValueError) as exc:
         raise InvalidArgumentError(
             "`creepages` must be three numbers (xi, eta, phi)", argument="creepages"

@@ -48,9 +48,9 @@ def error_line(exc: RailwearError, options: Mapping[str, str]) -> str:
     text = str(exc)
     for field, option in options.items():
         text = text.replace(f"`{field}`", option)
-    field = getattr(exc, "argument", None)
-    if field in options and options[field] not in text:
-        text = f"{options[field]}: {text}"
+    argument = getattr(exc, "argument", None)
+    if isinstance(argument, str) and argument in options and options[argument] not in text:
+        text = f"{options[argument]}: {text}"
     return " ".join(text.split())
 
 

@@ -1,6 +1,6 @@
 """Type stubs of the Rust extension module ``railwear._core`` (checked by tests/test_package.py)."""
 
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -10,6 +10,44 @@ STEEL_YOUNG: float
 STEEL_POISSON: float
 
 _F = npt.NDArray[np.float64]
+
+class _GearSpec(TypedDict):
+    """The gear spec dict of crates/railwear-py/src/gear.rs ``spec_dict`` (stub only)."""
+
+    z1: int
+    z2: int
+    mn: float
+    alpha_n: float
+    beta: float
+    b: float
+    x1: float
+    x2: float
+    hfp: float
+    youngs_modulus: float
+    poisson: float
+
+class _FastsimFields(TypedDict):
+    """The per-cell fields of ``fastsim`` (contact.rs), each (ny, nx)."""
+
+    x: _F
+    y: _F
+    area: _F
+    px: _F
+    py: _F
+    sx: _F
+    sy: _F
+    slip: npt.NDArray[np.bool_]
+
+class _WearTotals(TypedDict):
+    """The totals of ``wear_accumulate`` (wear.rs)."""
+
+    volume: float
+    off_grid_volume: float
+    work: float
+    energy_time: float
+    contact_time: float
+    contacts: int
+    region_depth: _F
 
 def hertz(
     a_curv: _F, b_curv: _F, normal_force: _F, young: float, poisson: float
@@ -29,7 +67,7 @@ def fastsim(
     nx: int,
     ny: int,
     traction_bound: str,
-) -> tuple[float, float, float, dict[str, npt.NDArray[np.float64] | npt.NDArray[np.bool_]]]: ...
+) -> tuple[float, float, float, _FastsimFields]: ...
 def fastsim_many(
     a: _F,
     b: _F,
@@ -70,7 +108,7 @@ def contact_table(
     gauge_depth: float,
     inclination: float,
 ) -> dict[str, _F]: ...
-def gear_preset_traction_300kmh() -> dict[str, float | int]: ...
+def gear_preset_traction_300kmh() -> _GearSpec: ...
 def gear_properties(spec: dict[str, float | int]) -> dict[str, float]: ...
 def gear_mesh_stiffness(spec: dict[str, float | int], phase: _F) -> _F: ...
 def gear_mesh_force(
@@ -115,7 +153,7 @@ def car_simulate(
     cant: _F,
     irr_s0: float,
     irr_ds: float,
-    irregularity: list[_F],
+    irregularity: list[_F] | tuple[_F, _F, _F, _F],
     speed: float,
     s_start: float,
     duration: float,
@@ -186,7 +224,7 @@ def wear_accumulate(
     s0: float,
     ds: float,
     n: int,
-) -> tuple[_F, dict[str, float | int | _F]]: ...
+) -> tuple[_F, _WearTotals]: ...
 def wear_coefficient(
     pressure: _F,
     slip_velocity: _F,
@@ -197,4 +235,4 @@ def wear_coefficient(
     v2: float,
 ) -> _F: ...
 def usfd_wear_rate(t_gamma_per_area: _F) -> _F: ...
-def wear_map_preset(name: str) -> tuple[tuple[float, float, float, float], float, float, float]: ...
+def wear_map_preset(name: str) -> tuple[list[float], float, float, float]: ...

@@ -259,10 +259,10 @@ def read(
     if not rows:
         raise file_error(p, f"the {what} file holds no header line")
     header_line, header = rows[0]
-    by_name = {}
-    for col in columns:
-        for n in (col.name, *col.aliases):
-            by_name[n] = col
+    by_name: dict[str, Column] = {}
+    for column in columns:
+        for n in (column.name, *column.aliases):
+            by_name[n] = column
     known = ", ".join(f"{c.name} [{'|'.join(c.units)}]" if c.units else c.name for c in columns)
     index: dict[str, int] = {}
     heads: dict[str, str] = {}

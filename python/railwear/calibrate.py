@@ -35,7 +35,7 @@ import os
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -44,6 +44,9 @@ from railwear import profiles
 from railwear.config import Cycle
 from railwear.errors import InvalidArgumentError, ProfileError
 from railwear.profiles import Profile
+
+if TYPE_CHECKING:
+    from railwear.results import CycleResult
 
 __all__ = [
     "CHINESE_EMU_FIELD",
@@ -106,7 +109,7 @@ class Measurement:
 #: measured depths are not used.
 #: The same study's 0.05 to 0.06 mm on Harbin-Dalian, Lanzhou-Xinjiang and Dandong-Dalian
 #: (cold, sandy or curved lines) are not the paper's line and are not used.
-CHINESE_EMU_FIELD = (
+CHINESE_EMU_FIELD: tuple[Measurement, ...] = (
     Measurement(
         kind="rate",
         value=0.0325e-3 / PER_10000_KM,
@@ -299,15 +302,18 @@ class Simulated:
             raise InvalidArgumentError(
                 f"{path} is not a readable railwear results file ({exc})", argument="results"
             ) from exc
-        raw = dict(d["configuration"])  # type: ignore[call-overload]
+        raw = dict(d["configuration"])
         if "wear" not in raw:
             # Written before the cycle was composed: the flat fields, and before the
             # calibration no wear scale (the law as published).
             raw.setdefault("wear_scale", 1.0)
         cfg = Cycle.from_dict(raw)
         scale = float(cfg.wear.scale)
-        cars = tuple(d["cars"])
-        mileage, depth, regions, prof = {}, {}, {}, {}
+        cars: tuple[str, ...] = tuple(d["cars"])
+        mileage: dict[str, FloatArray] = {}
+        depth: dict[str, FloatArray] = {}
+        regions: dict[str, FloatArray] = {}
+        prof: dict[str, FloatArray] = {}
         for i, car in enumerate(cars):
             ok = np.isfinite(d["mileage"][i])
             mileage[car] = d["mileage"][i][ok]
@@ -330,27 +336,27 @@ class Simulated:
         )
 
     @classmethod
-    def from_result(cls, result: object) -> Simulated:
+    def from_result(cls, result: CycleResult) -> Simulated:
         """Take a :class:`~railwear.results.CycleResult` in memory."""
         from railwear import results, wear
 
-        cfg = result.config  # type: ignore[attr-defined]
+        cfg = result.config
         scale = float(cfg.wear.scale)
-        mileage, depth, regions, prof = {}, {}, {}, {}
+        mileage: dict[str, FloatArray] = {}
+        depth: dict[str, FloatArray] = {}
+        regions: dict[str, FloatArray] = {}
+        prof: dict[str, FloatArray] = {}
         for car in cfg.cars:
-            total = result.total_depth(car)  # type: ignore[attr-defined]
+            total = result.total_depth(car)
             zero = np.zeros((1, total.shape[1]))
-            mileage[car] = np.asarray(result.mileage[car], dtype=float)  # type: ignore[attr-defined]
+            mileage[car] = np.asarray(result.mileage[car], dtype=np.float64)
             depth[car] = np.vstack([zero, total]) / scale
-            steps = result.steps[car]  # type: ignore[attr-defined]
+            steps = result.steps[car]
             if steps and all(s.region_depth is not None for s in steps):
                 cum = np.cumsum([s.region_depth for s in steps], axis=0)
                 regions[car] = np.concatenate([np.zeros((1, *cum.shape[1:])), cum])
             prof[car] = np.array(
-                [
-                    np.interp(results.PROFILE_Y, p.y, p.z)
-                    for p in result.profiles[car]  # type: ignore[attr-defined]
-                ]
+                [np.interp(results.PROFILE_Y, p.y, p.z) for p in result.profiles[car]]
             )
         archard = cfg.wear.law == "archard"
         return cls(
@@ -451,8 +457,8 @@ class Simulated:
         # measured profile differs from the new one by its resampling and alignment more
         # than by wear.
         use = inside & (sim > 0.1 * top)
-        regs = np.full((int(use.sum()), 4), np.nan)
-        return measured[use], sim[use], regs
+        no_regions = np.full((int(use.sum()), 4), np.nan)
+        return measured[use], sim[use], no_regions
 
 
 # -- the fit ---------------------------------------------------------------------------------
@@ -524,7 +530,10 @@ class Calibration:
         return cls(
             wear_scale=scale,
             uncertainty=float(d.get("uncertainty", math.nan)),
-            region_scale=tuple(tuple(x) for x in region) if region else None,  # type: ignore[arg-type]
+            region_scale=cast(
+                tuple[tuple[float, ...], tuple[float, ...]] | None,
+                tuple(tuple(x) for x in region) if region else None,
+            ),
             residuals=tuple(d.get("residuals", ())),
             relative_residuals=tuple(d.get("relative_residuals", ())),
             observations=tuple(d.get("observations", ())),
@@ -549,7 +558,7 @@ class Calibration:
             lines.append(f"  residual {100 * rel:+.1f} %  {label}")
         if self.holdout:
             h = self.holdout
-            errs = ", ".join(f"{100 * e:+.1f} %" for e in h["errors"])  # type: ignore[attr-defined]
+            errs = ", ".join(f"{100 * e:+.1f} %" for e in cast(list[float], h["errors"]))
             lines.append(
                 f"check: fitted on the first {h['fit_on']} observations (scale "
                 f"{h['wear_scale']:.4g}), the other {h['predicted']} predicted within {errs}"
@@ -567,10 +576,10 @@ def _solve(
     ys, xs, ws = [], [], []
     for (meas, sim, regs), s in zip(rows, sigma, strict=True):
         n = meas.size
-        w = (1.0 / n) * (1.0 / s**2 if s else 1.0)  # a profile is one observation
+        weight = (1.0 / n) * (1.0 / s**2 if s else 1.0)  # a profile is one observation
         ys.append(meas)
         xs.append(regs if per_region else sim[:, None])
-        ws.append(np.full(n, w))
+        ws.append(np.full(n, weight))
     y, x, w = np.concatenate(ys), np.vstack(xs), np.concatenate(ws)
     sw = np.sqrt(w)
     coef, *_ = np.linalg.lstsq(x * sw[:, None], y * sw, rcond=None)

@@ -25,7 +25,7 @@ import math
 import typing
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from railwear import geometry, irregularity_records, vehicle, wear
 from railwear.errors import InvalidArgumentError
@@ -319,7 +319,7 @@ class Cycle:
 
         """
         known = self.fields()
-        top: dict[str, object] = {}
+        top: dict[str, Any] = {}  # the values are checked by validate
         parts: dict[str, dict[str, object]] = {}
         for path, v in values.items():
             if path not in known:
@@ -331,7 +331,7 @@ class Cycle:
                 top[path] = v
         for head, changes in parts.items():
             top[head] = dataclasses.replace(getattr(self, head), **changes)
-        return dataclasses.replace(self, **top)  # type: ignore[arg-type]
+        return dataclasses.replace(self, **top)
 
     def to_dict(self) -> dict[str, Any]:
         """Return the cycle as plain data (nested by part; JSON-ready)."""
@@ -450,11 +450,11 @@ class Cycle:
                 f"`track.rail_inclination` must be in [0, 0.2) rad, got {tilt!r}",
                 argument="track.rail_inclination",
             )
-        for path, v in (
+        for path, name in (
             ("wheel_profile", self.wheel_profile),
             ("track.rail_profile", tr.rail_profile),
         ):
-            if not isinstance(v, str):
+            if not isinstance(name, str):
                 raise InvalidArgumentError(
                     f"`{path}` must be a profile name or file path (a string)", argument=path
                 )
@@ -485,8 +485,11 @@ class Cycle:
             raise InvalidArgumentError(
                 "`numerics.case_length` must be > 100 m", argument="numerics.case_length"
             )
-        for path, v in (("line", self.line), ("track.irregularity_record", tr.irregularity_record)):
-            if not isinstance(v, str | None):
+        for path, file in (
+            ("line", self.line),
+            ("track.irregularity_record", tr.irregularity_record),
+        ):
+            if not isinstance(file, str | None):
                 raise InvalidArgumentError(f"`{path}` must be a file path or None", argument=path)
         cases = self.cases()  # reads the line: a bad file is named with its row and key
         record = tr.irregularity_record
@@ -576,7 +579,7 @@ def _unknown(path: str) -> str:
 
 def _tupled(values: dict[str, object]) -> dict[str, object]:
     if isinstance(values.get("cars"), list):
-        values["cars"] = tuple(values["cars"])  # type: ignore[arg-type]
+        values["cars"] = tuple(cast(list[str], values["cars"]))
     return values
 
 

@@ -337,7 +337,7 @@ def fastsim_batch(
         a=a, b=b, normal_force=normal_force, xi=xi, eta=eta, phi=phi, friction=friction
     )
     out = _core.fastsim_many(
-        *arrs,
+        *_batch(arrs),
         _scalar("shear_modulus", shear_modulus),
         _scalar("poisson", poisson),
         _grid_size("nx", nx),
@@ -345,6 +345,14 @@ def fastsim_batch(
         traction_bound,
     )
     return CreepForces(*(_out(shape, o) for o in out))
+
+
+def _batch(
+    arrs: list[FloatArray],
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Return the seven arrays of a contact batch (a, b, N, xi, eta, phi, mu) as a tuple."""
+    a, b, normal_force, xi, eta, phi, friction = arrs
+    return a, b, normal_force, xi, eta, phi, friction
 
 
 def creep_forces_fast(
@@ -373,6 +381,6 @@ def creep_forces_fast(
         a=a, b=b, normal_force=normal_force, xi=xi, eta=eta, phi=phi, friction=friction
     )
     out = _core.creep_table_many(
-        *arrs, _scalar("shear_modulus", shear_modulus), _scalar("poisson", poisson)
+        *_batch(arrs), _scalar("shear_modulus", shear_modulus), _scalar("poisson", poisson)
     )
     return CreepForces(*(_out(shape, o) for o in out))

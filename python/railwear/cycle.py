@@ -26,6 +26,7 @@ import math
 import os
 from collections.abc import Sequence
 from concurrent.futures import BrokenExecutor, Executor, ThreadPoolExecutor
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -35,6 +36,7 @@ from railwear.config import Cycle
 from railwear.errors import InvalidArgumentError, ProfileError, RailwearError, WorkerError
 from railwear.line import Case, Line, case_data, case_from_data
 from railwear.profiles import Profile
+from railwear.profiles.profile import Side
 from railwear.progress import ProgressBar
 from railwear.results import CycleResult, StepResult
 from railwear.store import Store
@@ -89,16 +91,16 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     A top-level function, so that a process pool can send it elsewhere; everything in
     and out is plain data.
     """
-    cfg = Cycle.from_dict(task["config"])  # type: ignore[arg-type]
+    cfg = Cycle.from_dict(cast(dict[str, Any], task["config"]))
     car = vehicle.Car.load(str(task["car"]), cfg.car_parameters.get(str(task["car"])))
-    case = case_from_data(task["case"])  # type: ignore[arg-type]
+    case = case_from_data(cast(dict[str, object], task["case"]))
     wheel = Profile(np.asarray(task["wheel_y"]), np.asarray(task["wheel_z"]), "wheel", "worn")
     rail = Profile(
         np.asarray(task["rail_y"]),
         np.asarray(task["rail_z"]),
         "rail",
         str(task["rail_name"]),
-        y_towards=str(task["rail_y_towards"]),  # type: ignore[arg-type]
+        y_towards=cast(Side, str(task["rail_y_towards"])),
     )
     r = simulate_case(cfg, car, case, wheel, rail)
     # Wear counts over the run after the irregularities have faded in, and separately
@@ -145,7 +147,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             law=law,
             hardness=cfg.wear.hardness,
             friction=cfg.track.friction,
-            slip_model=cfg.wear.slip_model,  # type: ignore[arg-type]
+            slip_model=cast(wear.SlipModel, cfg.wear.slip_model),  # checked by validate
         )
         depths = np.vstack([cfg.wear.scale * np.asarray(w.depth), w.region_depth[:regions]])
         return depths / (distance * wheels)
@@ -192,7 +194,7 @@ def _profile(cfg: Cycle, kind: str) -> Profile:
 def _grid(profile: Profile, step: float) -> FloatArray:
     total = float(profile.arc_length[-1])
     n = int(total / step) + 1
-    return np.arange(n) * step
+    return cast(FloatArray, np.arange(n) * step)
 
 
 def _line_rate(
@@ -209,8 +211,8 @@ def _line_rate(
     """
     pre = "regions_" if regions else ""
     return line.rate(
-        [o[pre + "tangent_per_m"] for o in outputs],  # type: ignore[misc]
-        [o[pre + "depth_per_m"] for o in outputs],  # type: ignore[misc]
+        [cast(FloatArray, o[pre + "tangent_per_m"]) for o in outputs],
+        [cast(FloatArray, o[pre + "depth_per_m"]) for o in outputs],
     )
 
 
@@ -327,7 +329,11 @@ def run_cycle(
     if store is not None:
         store.resume(result)
     own = executor is None
-    pool = ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) if own else executor
+    pool: Executor = (
+        ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1)
+        if executor is None
+        else executor
+    )
     km = round(cfg.total_distance / 1e3)
 
     def reached() -> int:
@@ -394,7 +400,7 @@ def run_bounds(
     for name in ("lower", "upper"):
         folder = None if out is None else Store(os.path.join(out, name))
         bound = base.updated({"wear.coefficients": name})
-        runs[name] = run_cycle(bound, folder, **kwargs)  # type: ignore[arg-type]
+        runs[name] = run_cycle(bound, folder, **cast(dict[str, Any], kwargs))
     return runs
 
 
@@ -419,7 +425,7 @@ def _one_step(
     )
     for car, case in order:
         prof = result.profiles[car][-1]
-        task = {
+        task: dict[str, object] = {
             "config": conf,
             "car": car,
             "case": case_data(case),
@@ -474,7 +480,7 @@ def _one_step(
         regions = np.array(
             [_smoothed(d, ds, cfg.numerics.smoothing) * distance for d in regions_per_m]
         )
-        regions = regions if regions.size else None
+        region_depth = regions if regions.size else None
         prof = result.profiles[car][-1]
         try:
             worn = prof.worn(grid, depth)
@@ -486,10 +492,12 @@ def _one_step(
             return
         outs = per_car[car]
         energy = np.array([o["energy_leading"] for o in outs])
-        gear = {k: np.array([o["gear"][k] for o in outs]) for k in outs[0]["gear"]}
+        # Each case's "gear" is the dict[str, float] of `_case_run`.
+        gears = [cast(dict[str, float], o["gear"]) for o in outs]
+        gear = {k: np.array([g[k] for g in gears]) for k in gears[0]}
         case_depth = np.array([o["depth_per_m"] for o in outs])
         result.steps[car].append(
-            StepResult(start + distance, depth, energy, gear, case_depth, regions)
+            StepResult(start + distance, depth, energy, gear, case_depth, region_depth)
         )
         result.mileage[car].append(start + distance)
         result.profiles[car].append(worn)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import numpy.typing as npt
@@ -398,8 +398,11 @@ def _klingel(drf, k: float, amp: float, r0: float, e0: float, span: tuple[float,
     def far_turning_point(_x: float, s: FloatArray) -> float:
         return s[1]
 
-    far_turning_point.direction = 1.0  # the lateral velocity rises through zero there
-    far_turning_point.terminal = True
+    # solve_ivp reads an event's settings from attributes of the function, which the type
+    # of a function does not declare.
+    event: Any = far_turning_point
+    event.direction = 1.0  # the lateral velocity rises through zero there
+    event.terminal = True
     # Released at amp, the wheelset must first move back towards the centre: where
     # delta_r has the wrong sign (a hollow worn tread) it drifts outwards instead.
     if float(drf(np.array(amp))) * amp <= 0.0:

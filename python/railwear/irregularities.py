@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -130,7 +130,8 @@ def _wavelength_band(wavelength_range: object) -> tuple[float, float]:
     """Validate a (shortest, longest) wavelength pair, m."""
     name = "wavelength_range"
     try:
-        lo_raw, hi_raw = wavelength_range  # type: ignore[misc]
+        # Anything but a pair raises the TypeError or ValueError below.
+        lo_raw, hi_raw = cast(tuple[object, object], wavelength_range)
     except (TypeError, ValueError) as exc:
         raise InvalidArgumentError(
             f"`{name}` must be a pair (shortest, longest) in m, not {wavelength_range!r}",
@@ -471,7 +472,8 @@ class Irregularities:
         n = _grid(length, dx)
         dx = float(dx)
         z = np.zeros(n)
-        return cls(np.arange(n) * dx, z, z, z, z, period=n * dx)
+        s = cast(FloatArray, np.arange(n) * dx)
+        return cls(s, z, z, z, z, period=n * dx)
 
     def scaled(self, factor: float) -> Irregularities:
         """Return the irregularities with every component multiplied by ``factor``.
@@ -490,8 +492,8 @@ class Irregularities:
 
         """
         f = _number("factor", factor, minimum=0.0)
-        parts = (getattr(self, c) * f for c in COMPONENTS)
-        return Irregularities(self.s, *parts, period=self.period)
+        vertical, alignment, cross_level, gauge = (getattr(self, c) * f for c in COMPONENTS)
+        return Irregularities(self.s, vertical, alignment, cross_level, gauge, period=self.period)
 
     @property
     def cross_level_angle(self) -> FloatArray:
@@ -655,4 +657,6 @@ def generate_irregularities(
         # irfft: x_k = (2/N) Re(sum X_j e^{2 pi i j k / N}) for 0 < j < N/2.
         coeffs = 0.5 * n * amp * np.exp(1j * theta)
         series.append(np.fft.irfft(coeffs, n=n))
-    return Irregularities(np.arange(n) * step, *series, period=period)
+    vertical, alignment, cross_level, gauge = series
+    s = cast(FloatArray, np.arange(n) * step)
+    return Irregularities(s, vertical, alignment, cross_level, gauge, period=period)

@@ -41,6 +41,7 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
@@ -146,9 +147,11 @@ def read_irregularities(path: str | os.PathLike[str], *, dx: float = DEFAULT_DX)
     if span < step:
         raise _tables.file_error(p, f"the record spans {span:g} m, less than `dx` = {step:g} m")
     n = int(math.floor(span / step * (1.0 + 1e-12))) + 1
-    s = np.arange(n) * step
-    parts = [np.interp(s, rel, table.number(_COLUMN_OF[c])) for c in COMPONENTS]
-    return Irregularities(s, *parts)
+    s = cast(FloatArray, np.arange(n) * step)
+    vertical, alignment, cross_level, gauge = (
+        np.interp(s, rel, table.number(_COLUMN_OF[c])) for c in COMPONENTS
+    )
+    return Irregularities(s, vertical, alignment, cross_level, gauge)
 
 
 def write_irregularities(
@@ -237,8 +240,10 @@ def covering(
         )
     pad = math.ceil(RUN_MARGIN / ds)
     grid = np.arange(-pad, s.size + pad) * ds + s[0]
-    parts = [np.pad(np.asarray(getattr(record, c)), pad, mode="edge") for c in COMPONENTS]
-    return Irregularities(grid, *parts)
+    vertical, alignment, cross_level, gauge = (
+        np.pad(np.asarray(getattr(record, c)), pad, mode="edge") for c in COMPONENTS
+    )
+    return Irregularities(grid, vertical, alignment, cross_level, gauge)
 
 
 @functools.lru_cache(maxsize=4)

@@ -73,6 +73,7 @@ import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -442,7 +443,7 @@ class Line:
         turn = 0
         for k, sec in enumerate(self.sections):
             if isinstance(sec, MeasuredSection):
-                case: Case = sec.case
+                case = sec.case
                 if case.share != sec.share or case.name != names[k]:
                     case = MeasuredCase(
                         names[k], case.kappa, case.phi, case.step, sec.share, case.source
@@ -553,8 +554,8 @@ def case_data(case: Case) -> dict[str, object]:
 def case_from_data(data: Mapping[str, object]) -> Case:
     """Rebuild a case from :func:`case_data`."""
     if "measured" in data:
-        return MeasuredCase.from_data(data["measured"])  # type: ignore[arg-type]
-    return TrackCase(**data)  # type: ignore[arg-type]
+        return MeasuredCase.from_data(cast(Mapping[str, object], data["measured"]))
+    return TrackCase(**cast(Mapping[str, Any], data))
 
 
 # -- files -----------------------------------------------------------------------------
@@ -609,12 +610,13 @@ def _toml_curve(path: str, item: Mapping[str, object], prefix: str) -> Curve:
     hand = item.get("hand")
     if hand is not None and hand not in _HANDS:
         raise _tables.file_error(path, f"must be left or right, not {hand!r}", key=prefix + "hand")
-    kwargs = {k: item[k] for k in ("radius", "cant", "transition", "share")}
+    # The values as the TOML file gives them: Curve checks them.
+    kwargs: dict[str, Any] = {k: item[k] for k in ("radius", "cant", "transition", "share")}
     for k in ("curve_length", "lead_in", "name"):
         if k in item:
             kwargs[k] = item[k]
     with _keyed(path, None, prefix):
-        return Curve(direction=None if hand is None else _HANDS[str(hand)], **kwargs)  # type: ignore[arg-type]
+        return Curve(direction=None if hand is None else _HANDS[str(hand)], **kwargs)
 
 
 def _toml_measured(path: str, item: Mapping[str, object], prefix: str) -> MeasuredSection:
@@ -628,7 +630,7 @@ def _toml_measured(path: str, item: Mapping[str, object], prefix: str) -> Measur
         name = item.get("name")
         if name is not None and not isinstance(name, str):
             raise InvalidArgumentError("`name` must be a string", argument="name")
-    case = read_geometry(where, cutoff=cutoff, share=share, name=name)  # type: ignore[arg-type]
+    case = read_geometry(where, cutoff=cutoff, share=share, name=name)
     return MeasuredSection(case, share)
 
 
@@ -696,7 +698,7 @@ def _from_csv(path: str) -> Line:
         hand = hands[i].lower()
         if hand and hand not in _HANDS:
             raise table.error(f"{hands[i]!r} must be left or right", index=i, column="hand")
-        kwargs: dict[str, object] = {}
+        kwargs: dict[str, float] = {}
         for col, key in (("curve length", "curve_length"), ("lead in", "lead_in")):
             if col in table.values and not table.blank[col][i]:
                 kwargs[key] = float(table.number(col)[i])
@@ -719,12 +721,12 @@ def _from_csv(path: str) -> Line:
                     share=float(table.number("share")[i]),
                     direction=_HANDS[hand] if hand else None,
                     name=names[i] or None,
-                    **kwargs,  # type: ignore[arg-type]
+                    **kwargs,
                 )
             )
         except InvalidArgumentError as exc:
-            col = fields.get(exc.argument or "", exc.argument)
-            raise table.error(_in_unit(table, col, exc), index=i, column=col) from exc
+            column = fields.get(exc.argument or "", exc.argument)
+            raise table.error(_in_unit(table, column, exc), index=i, column=column) from exc
     share = float(table.number("share")[t_row])
     try:
         return Line(
@@ -734,8 +736,8 @@ def _from_csv(path: str) -> Line:
             source=path,
         )
     except InvalidArgumentError as exc:
-        col = "share" if exc.argument in ("shares", "tangent_share") else None
-        raise table.error(str(exc), column=col) from exc
+        column = "share" if exc.argument in ("shares", "tangent_share") else None
+        raise table.error(str(exc), column=column) from exc
 
 
 def _in_unit(table: _tables.Table, column: str | None, exc: InvalidArgumentError) -> str:

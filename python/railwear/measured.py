@@ -28,6 +28,7 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -311,7 +312,7 @@ class MeasuredCase:
     @classmethod
     def from_data(cls, data: Mapping[str, object]) -> MeasuredCase:
         """Rebuild a case from :meth:`data`."""
-        return cls(**data)  # type: ignore[arg-type]
+        return cls(**cast(Mapping[str, Any], data))
 
 
 def read_geometry(

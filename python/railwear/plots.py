@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import matplotlib
 
@@ -430,9 +430,13 @@ def cycle_figures(
             range(len(miles))
         )
         colors = plt.get_cmap("viridis")(np.linspace(0.0, 0.9, max(len(picks), 1)))
-        for c, k in zip(colors, picks, strict=False):
+        for c, pick in zip(colors, picks, strict=False):
             ax.plot(
-                s_mm, total[k] * 1e3, color=c, ls=_style(car), label=f"{miles[k] / 1e3:,.0f} km"
+                s_mm,
+                total[pick] * 1e3,
+                color=c,
+                ls=_style(car),
+                label=f"{miles[pick] / 1e3:,.0f} km",
             )
         ax.set_title(f"{car} car: wear depth across the tread", fontsize=10, pad=14)
         ax.set_ylabel("wear depth (mm)")
@@ -563,12 +567,14 @@ def sweep_figures(result: SweepResult) -> list[Path]:
         if numeric:
 
             def pos(v: object) -> float:
-                return float(v)  # type: ignore[arg-type]
+                return float(cast(float, v))  # a numeric parameter's value
         else:
             cats = list(dict.fromkeys(value_text(r.values.get(key)) for r in shown))
 
-            def pos(v: object, cats: list[str] = cats) -> float:
+            def pos_category(v: object, cats: list[str] = cats) -> float:
                 return float(cats.index(value_text(v)))
+
+            pos = pos_category
 
             ax.set_xticks(range(len(cats)), cats, rotation=30 if len(cats) > 4 else 0)
         for car in cars:

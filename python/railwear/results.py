@@ -20,10 +20,11 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import platform
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, TypedDict, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -57,10 +58,19 @@ GEAR_INDICES = ("mesh_force_std", "dte_std", "stress_std", "stress_max")
 
 FloatArray = npt.NDArray[np.float64]
 
+
+class _PaperResults(TypedDict):
+    max_depth_210k_motor: float
+    max_depth_210k_unpowered: float
+    motor_deeper_percent: float
+    mean_creep_force_motor: float
+    gear_increase_percent: dict[str, float]
+
+
 #: The paper's results (Wang et al., "Wheel wear analysis of motor and unpowered car of a
 #: high-speed train", Sec. 3: maximum depths after 210,000 km, Figs. 7 and 12; the gear
 #: indices' change over the cycle, Fig. 9).
-PAPER = {
+PAPER: _PaperResults = {
     "max_depth_210k_motor": 0.85e-3,
     "max_depth_210k_unpowered": 0.67e-3,
     "motor_deeper_percent": 26.9,
@@ -323,10 +333,10 @@ def write(result: CycleResult, path: str | Path) -> Path:
     return path
 
 
-def read(path: str | Path) -> dict[str, object]:
+def read(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Read a results file into a dict of numpy arrays and its attributes."""
     with netcdf_file(path, "r", mmap=False) as f:
-        out: dict[str, object] = {}
+        out: dict[str, Any] = {}
         for k, v in f.variables.items():
             data = np.array(v[:])
             # Name coordinates (car, case, bound, region) as lists of strings.
@@ -412,7 +422,8 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
         depth[car] = d
         band = result.total_band(car)
         lo, hi = (float(band[-1, i].max()) * 1e3 for i in (0, 1)) if band.size else (d, d)
-        paper = PAPER.get(f"max_depth_210k_{car}")
+        # The keys max_depth_210k_<car> hold floats (None for a car the paper lacks).
+        paper = cast(float | None, PAPER.get(f"max_depth_210k_{car}"))
         ref = f"{paper * 1e3:.2f}" if paper else "-"
         runs = [
             float(bounds[n].total_depth(car)[-1].max()) * 1e3

@@ -151,7 +151,9 @@ class Store:
 
         def save(tmp: Path) -> None:
             with open(tmp, "wb") as f:
-                np.savez(f, **data)
+                # numpy's stub types savez's allow_pickle keyword as bool, which any
+                # **dict of arrays fails to match; the keys here are car/field names.
+                np.savez(f, **data)  # type: ignore[arg-type]
 
         _atomic(where / f"step-{k:05d}.npz", save)
 

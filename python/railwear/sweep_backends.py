@@ -28,13 +28,14 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Executor, Future
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
 from railwear import cycle, results, store
 from railwear.errors import InvalidArgumentError, MissingDependencyError, RailwearError
 from railwear.profiles import Profile
+from railwear.profiles.profile import Kind
 from railwear.sweep_parameters import Run, config_from_json, config_to_json
 from railwear.sweep_spec import SweepSpec
 from railwear.sweep_store import _EXTRA, _atomic_bytes, _run_dir
@@ -71,7 +72,7 @@ def _profile(points: Mapping[str, Any] | None, kind: str) -> Profile | None:
     if points is None:
         return None
     y, z = np.asarray(points["y"]), np.asarray(points["z"])
-    return Profile(y, z, kind, points["name"], y_towards=points["side"])  # type: ignore[arg-type]
+    return Profile(y, z, cast(Kind, kind), points["name"], y_towards=points["side"])
 
 
 def _payload(run: Run, folder: Path | None, rayon_threads: int | None) -> dict[str, Any]:
@@ -245,8 +246,10 @@ def _rayon_plugin(threads: int | None) -> Any:
     Dask threads; it takes effect if the worker has not run a rayon batch yet.
     """
     distributed = _import_dask()
+    # A base class found at run time (Dask is optional): Any to the type checker.
+    worker_plugin: Any = distributed.WorkerPlugin
 
-    class RailwearRayonThreads(distributed.WorkerPlugin):  # type: ignore[misc, name-defined]
+    class RailwearRayonThreads(worker_plugin):
         name = "railwear-rayon-threads"
 
         def __init__(self, threads: int | None) -> None:

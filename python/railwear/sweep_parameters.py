@@ -24,7 +24,7 @@ import zlib
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -421,14 +421,14 @@ def _parse_distribution(path: str, value: object) -> Distribution:
     dist = _convert(f"{path}.dist", str, value["dist"])
     if dist not in DISTRIBUTIONS:
         raise _fail(f"{path}.dist", f"unknown distribution {dist!r} ({', '.join(DISTRIBUTIONS)})")
-    keys = DISTRIBUTIONS[dist]  # type: ignore[index]
+    keys = DISTRIBUTIONS[dist]
     params: dict[str, float] = {}
     for k, v in value.items():
         if k == "dist":
             continue
         if k not in keys:
             raise _fail(f"{path}.{k}", f"unknown key for a {dist} distribution ({', '.join(keys)})")
-        params[k] = float(_convert(f"{path}.{k}", float, v))  # type: ignore[arg-type]
+        params[k] = float(cast(float, _convert(f"{path}.{k}", float, v)))
     required = ("mean", "std") if dist == "truncnormal" else keys
     for k in required:
         if k not in params:
@@ -442,7 +442,7 @@ def _parse_distribution(path: str, value: object) -> Distribution:
         raise _fail(path, "a truncnormal distribution needs low, high or both")
     if "low" in params and "high" in params and not params["high"] > params["low"]:
         raise _fail(f"{path}.high", f"must be > low ({params['low']:g}), got {params['high']:g}")
-    d = Distribution(dist, params)  # type: ignore[arg-type]
+    d = Distribution(dist, params)
     if dist == "truncnormal":
         from scipy.special import ndtr
 

@@ -61,7 +61,7 @@ import tomllib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from railwear import vehicle
 from railwear.config import Cycle
@@ -263,8 +263,8 @@ def _parse(data: Mapping[str, Any], name: str, source: Path | None, base_dir: Pa
     tasks = _convert("sweep.tasks", str, sweep.get("tasks", "cycles"))
     if tasks not in ("cycles", "cases"):
         raise _fail("sweep.tasks", f"must be cycles or cases, not {tasks!r}")
-    retries = _convert("sweep.retries", int, sweep.get("retries", 2))
-    if retries < 0:  # type: ignore[operator]
+    retries = cast(int, _convert("sweep.retries", int, sweep.get("retries", 2)))
+    if retries < 0:
         raise _fail("sweep.retries", f"must be >= 0, got {retries}")
 
     paths: dict[str, str] = {}
@@ -279,7 +279,7 @@ def _parse(data: Mapping[str, Any], name: str, source: Path | None, base_dir: Pa
         if seeds_value is not None:
             raise _fail("vary.seeds", "the seeds are given twice (seeds and vary.seeds)")
         seeds_value, seeds_path = vary_table.pop("seeds"), "vary.seeds"
-    vary = _parse_vary(vary_table, base, mode, base_dir, paths)  # type: ignore[arg-type]
+    vary = _parse_vary(vary_table, base, mode, base_dir, paths)
     seeds = None if seeds_value is None else _parse_seeds(seeds_path, seeds_value, base)
     if seeds is not None and _SEED in vary:
         raise _fail(seeds_path, "the seeds are given twice (vary.seed and seeds)")
@@ -297,11 +297,11 @@ def _parse(data: Mapping[str, Any], name: str, source: Path | None, base_dir: Pa
         description=description,
         base=base,
         vary=vary,
-        mode=mode,  # type: ignore[arg-type]
+        mode=mode,
         seeds=seeds,
         monte_carlo=mc,
-        tasks=tasks,  # type: ignore[arg-type]
-        retries=retries,  # type: ignore[arg-type]
+        tasks=tasks,
+        retries=retries,
         source=source,
         base_dir=base_dir,
         base_all_cars=all_cars,
@@ -328,7 +328,7 @@ def _parse_base(
     preset = _convert("base.preset", str, table.pop("preset", "paper"))
     if preset not in PRESETS:
         raise _fail("base.preset", f"unknown preset {preset!r} ({', '.join(PRESETS)})")
-    config = PRESETS[preset]()  # type: ignore[index]
+    config = PRESETS[preset]()
     fields: dict[str, object] = {}
     cars: dict[str, dict[str, float]] = {}
     origins: dict[str, str] = {}
@@ -346,7 +346,8 @@ def _parse_base(
             fields[p.name] = v
             origins[p.name] = path
         else:
-            v = float(_convert(path, float, value))  # type: ignore[arg-type]
+            v = float(cast(float, _convert(path, float, value)))
+            assert p.car is not None  # a car parameter names its car (_classify)
             _check_car_value(path, p.name, v, p.car)
             cars.setdefault(p.car or "car", {})[p.name] = v
             origins[p.key] = path
@@ -402,11 +403,12 @@ def _parse_vary(
             )
         if not value:
             raise _fail(path, "empty list")
-        values = []
+        values: list[object] = []
         for i, v in enumerate(value):
             item = f"{path}[{i}]"
             if p.kind == "car":
-                fv = float(_convert(item, float, v))  # type: ignore[arg-type]
+                fv = float(cast(float, _convert(item, float, v)))
+                assert p.car is not None  # a car parameter names its car (_classify)
                 _check_car_value(item, p.name, fv, p.car)
                 if p.car in ("motor", "unpowered") and p.car not in base.cars:
                     raise _fail(path, f"the {p.car} car is not in base.cars {list(base.cars)}")
@@ -451,24 +453,24 @@ def _parse_seeds(path: str, value: object, base: Cycle) -> tuple[int, ...]:
         raise _fail(path, "empty list")
     seeds = []
     for i, s in enumerate(value):
-        s = _convert(f"{path}[{i}]", int, s)
-        if s < 0:  # type: ignore[operator]
+        s = cast(int, _convert(f"{path}[{i}]", int, s))
+        if s < 0:
             raise _fail(f"{path}[{i}]", f"must be >= 0, got {s}")
         if s in seeds:
             raise _fail(f"{path}[{i}]", f"repeats the seed {s}")
         seeds.append(s)
-    return tuple(seeds)  # type: ignore[arg-type]
+    return tuple(seeds)
 
 
 def _parse_monte_carlo(table: Mapping[str, Any], base: Cycle) -> MonteCarlo:
     table = dict(table)
     if "samples" not in table:
         raise _fail("monte_carlo.samples", "missing (the number of samples)")
-    samples = _convert("monte_carlo.samples", int, table.pop("samples"))
-    if samples < 1:  # type: ignore[operator]
+    samples = cast(int, _convert("monte_carlo.samples", int, table.pop("samples")))
+    if samples < 1:
         raise _fail("monte_carlo.samples", f"must be >= 1, got {samples}")
-    seed = _convert("monte_carlo.seed", int, table.pop("seed", 0))
-    if seed < 0:  # type: ignore[operator]
+    seed = cast(int, _convert("monte_carlo.seed", int, table.pop("seed", 0)))
+    if seed < 0:
         raise _fail("monte_carlo.seed", f"must be >= 0, got {seed}")
     method = _convert("monte_carlo.method", str, table.pop("method", "random"))
     if method not in ("random", "latin-hypercube"):
@@ -490,7 +492,7 @@ def _parse_monte_carlo(table: Mapping[str, Any], base: Cycle) -> MonteCarlo:
         dists[p] = _parse_distribution(path, value)
     if not dists:
         raise _fail("monte_carlo", "no parameter to sample (e.g. track.friction = {dist = ...})")
-    mc = MonteCarlo(samples, seed, method, dists)  # type: ignore[arg-type]
+    mc = MonteCarlo(samples, seed, method, dists)
     for p, values in mc.sample().items():
         for k, v in enumerate(values):
             path = f"monte_carlo.{p.key}"
@@ -531,7 +533,7 @@ def _expand(spec: SweepSpec) -> list[Run]:
     n_samples = mc.samples if mc is not None else 0
     sample_ids: Sequence[int | None] = range(n_samples) if mc is not None else (None,)
     profs: dict[str, Profile] = {}
-    runs = []
+    runs: list[Run] = []
     for combo in combos:
         for seed in seeds:
             for k in sample_ids:
@@ -598,6 +600,6 @@ def _resolve(
     for p, v, where in assign:
         if p.kind == "car":
             for car in p.cars(config.cars):
-                overrides.setdefault(car, {})[p.name] = float(v)  # type: ignore[arg-type]
+                overrides.setdefault(car, {})[p.name] = float(cast(float, v))
             src["car_parameters"] = where
     return replace(config, car_parameters=overrides), src

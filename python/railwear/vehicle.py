@@ -23,7 +23,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -36,6 +36,9 @@ from railwear.irregularities import Irregularities
 from railwear.materials import DRY_FRICTION
 from railwear.profiles import Profile
 from railwear.track import TrackCase
+
+if TYPE_CHECKING:
+    from railwear.measured import MeasuredCase
 
 __all__ = [
     "DEFAULT_DT",
@@ -478,7 +481,7 @@ def _c(a: npt.ArrayLike) -> FloatArray:
 
 def simulate(
     car: Car,
-    track_case: TrackCase | None = None,
+    track_case: TrackCase | MeasuredCase | None = None,
     wheel_profile: Profile | None = None,
     rail_profile: Profile | None = None,
     *,
@@ -504,7 +507,8 @@ def simulate(
     car
         The car (:meth:`Car.preset`, :meth:`Car.from_file`).
     track_case
-        Design geometry; a tangent when None.
+        Design geometry (or a measured case,
+        :class:`~railwear.measured.MeasuredCase`); a tangent when None.
     wheel_profile, rail_profile
         Profiles; S1002 and 60E1 (inclined 1:40) by default.
     speed
@@ -572,8 +576,8 @@ def simulate(
         kappa = np.zeros(2)
         cant = np.zeros(2)
     else:
-        run = track_case.length - s0 if length is None else scalar("length", length)
-        end = s0 + run
+        span = track_case.length - s0 if length is None else scalar("length", length)
+        end = s0 + span
         # The car spans +-11 m around its centre: sample the geometry beyond both ends.
         s_grid = np.arange(min(s0, 0.0) - 20.0, end + 20.0 + TRACK_DS, TRACK_DS)
         sample = track_case.sample(s_grid)

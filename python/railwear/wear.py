@@ -36,7 +36,7 @@ Units: SI (m, N, Pa, m/s, s); depths in m, volumes in m**3.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -113,7 +113,8 @@ class JendelMap:
     @classmethod
     def _preset(cls, name: str) -> JendelMap:
         k, ratio, v1, v2 = _core.wear_map_preset(name)
-        return cls(k=tuple(float(x) for x in k), pressure_ratio=ratio, v1=v1, v2=v2)  # type: ignore[arg-type]
+        k4 = cast(tuple[float, float, float, float], tuple(float(x) for x in k))  # four K
+        return cls(k=k4, pressure_ratio=ratio, v1=v1, v2=v2)
 
     @classmethod
     def paper(cls) -> JendelMap:
@@ -357,7 +358,7 @@ class ProfileGrid:
     @property
     def s(self) -> FloatArray:
         """Grid points, m."""
-        return self.s0 + self.ds * np.arange(self.n)
+        return cast(FloatArray, self.s0 + self.ds * np.arange(self.n))
 
 
 @dataclass(frozen=True)
@@ -536,7 +537,7 @@ def accumulate(
     )
     try:
         depth, totals = _core.wear_accumulate(
-            *arrs,
+            *_eleven(arrs),
             _scalar("friction", friction),
             _scalar("shear_modulus", shear_modulus),
             _scalar("poisson", poisson),
@@ -585,12 +586,25 @@ def _profile_grid(grid: object) -> ProfileGrid:
     if isinstance(grid, ProfileGrid):
         return grid
     try:
-        s0, ds, n = grid  # type: ignore[misc]
+        # Anything but three values raises below; the values are checked where used.
+        s0, ds, n = cast(tuple[float, float, int], grid)
     except (TypeError, ValueError) as exc:
         raise InvalidArgumentError(
             "`grid` must be a ProfileGrid or a tuple (s0, ds, n)", argument="grid"
         ) from exc
     return ProfileGrid(s0, ds, n)
+
+
+_Eleven = tuple[
+    FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+    FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+]  # fmt: skip
+
+
+def _eleven(arrs: list[FloatArray]) -> _Eleven:
+    """Return the eleven sample arrays of :func:`accumulate` as a typed tuple."""
+    (a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10) = arrs
+    return (a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10)
 
 
 def _profile_points(n: object) -> int:

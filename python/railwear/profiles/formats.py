@@ -108,15 +108,16 @@ import json
 import math
 import os
 import re
+from collections.abc import Mapping, Sequence
 from decimal import Decimal, localcontext
 from fractions import Fraction
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 
 from railwear.errors import ProfileError
-from railwear.profiles.profile import MIN_POINTS, Profile, validate_points
+from railwear.profiles.profile import MIN_POINTS, Kind, Profile, validate_points
 
 __all__ = [
     "SUFFIXES",
@@ -207,8 +208,8 @@ def _text(d: Decimal) -> str:
 def _finish(
     path: str,
     kind: str,
-    ys: list[Number],
-    zs: list[Number],
+    ys: Sequence[Number],
+    zs: Sequence[Number],
     lines: list[int],
     end_line: int,
     name: str,
@@ -242,7 +243,7 @@ def _finish(
     if decreasing:
         y, z, lines = y[::-1], z[::-1], lines[::-1]
     y, z = validate_points(y, z, path=path, lines=list(lines))
-    return Profile(y, z, kind, name, source)  # type: ignore[arg-type]
+    return Profile(y, z, cast(Kind, kind), name, source)  # kind: the caller's wheel or rail
 
 
 def _suffix(path: PathLike) -> str:
@@ -276,10 +277,10 @@ def read(path: PathLike, **options: object) -> Profile:
     """
     fmt = _format_of(path)
     if fmt[0] == "simpack":
-        return read_simpack(path, **options)  # type: ignore[arg-type]
+        return read_simpack(path, **options)
     if fmt[0] == "miniprof":
-        return read_miniprof(path, **options)  # type: ignore[arg-type]
-    return read_csv(path, **options)  # type: ignore[arg-type]
+        return read_miniprof(path, **cast(dict[str, Any], options))  # the caller's keywords
+    return read_csv(path, **options)
 
 
 def _format_of(path: PathLike) -> tuple[str, str | None]:
@@ -302,11 +303,11 @@ def write(profile: Profile, path: PathLike, **options: object) -> None:
     """
     fmt = _format_of(path)
     if fmt[0] == "simpack":
-        write_simpack(profile, path, **options)  # type: ignore[arg-type]
+        write_simpack(profile, path, **options)
     elif fmt[0] == "miniprof":
-        write_miniprof(profile, path, **options)  # type: ignore[arg-type]
+        write_miniprof(profile, path, **cast(dict[str, Any], options))
     else:
-        write_csv(profile, path, **options)  # type: ignore[arg-type]
+        write_csv(profile, path, **options)
 
 
 def _canonical(profile: Profile, path: PathLike) -> Profile:
@@ -472,12 +473,12 @@ def read_simpack(path: PathLike) -> Profile:
             f"end of file inside the {section!r} section opened at line {opened}",
         )
     if "point" not in seen:
-        where = seen.get("spline")
+        spline_line = seen.get("spline")
         raise _fail(
             name,
-            len(lines) if where is None else where,
+            len(lines) if spline_line is None else spline_line,
             "no point block (point.begin ... point.end)"
-            + ("" if where else " and no spline block (spline.begin ... spline.end)"),
+            + ("" if spline_line else " and no spline block (spline.begin ... spline.end)"),
         )
 
     kind = suffix_kind
@@ -504,14 +505,14 @@ def read_simpack(path: PathLike) -> Profile:
         return value
 
     for key in _SIMPACK_FLAGS:
-        value = flag(key, Fraction(0))
-        if value not in (0, 1):
-            raise _fail(name, spline[key][1], f"{key} must be 0 or 1, not {value}")
+        flag_value = flag(key, Fraction(0))
+        if flag_value not in (0, 1):
+            raise _fail(name, spline[key][1], f"{key} must be 0 or 1, not {flag_value}")
     len_factor = flag("units.len.f", Fraction(1))
     ang_factor = flag("units.ang.f", Fraction(1))
-    for key, value in (("units.len.f", len_factor), ("units.ang.f", ang_factor)):
-        if value <= 0:
-            raise _fail(name, spline[key][1], f"{key} must be positive, not {float(value)}")
+    for key, factor in (("units.len.f", len_factor), ("units.ang.f", ang_factor)):
+        if factor <= 0:
+            raise _fail(name, spline[key][1], f"{key} must be positive, not {float(factor)}")
 
     # 1. minimum point distance
     dist = flag("point.dist.min", Fraction(0))
@@ -671,7 +672,7 @@ def read_miniprof(
     """
     name, lines = _lines(path)
     if kind is None:
-        kind = SUFFIXES.get(_suffix(path), ("", None))[1]  # type: ignore[assignment]
+        kind = cast(Kind | None, SUFFIXES.get(_suffix(path), ("", None))[1])
     if kind not in ("wheel", "rail"):
         raise _fail(name, None, "give kind='wheel' or 'rail' for a file without .whl or .ban")
     old_style = any("MINIPROF" in line for line in lines[:3])
@@ -873,7 +874,7 @@ def read_csv(path: PathLike) -> Profile:
         zs.append(_number(tokens[1], name, number, "z value"))
         rows.append(number)
 
-    def need(key: str, choices: dict[str, object]) -> tuple[str, int]:
+    def need(key: str, choices: Mapping[str, object]) -> tuple[str, int]:
         if key not in meta:
             raise _fail(name, first + 1, f"the header does not state '{key}'")
         value, line = meta[key]

@@ -363,13 +363,13 @@ class Profile:
         tol = _EDGE_TOLERANCE + 1e-12 * total
         bad = np.flatnonzero((flat < -tol) | (flat > total + tol))
         if bad.size:
-            i = int(bad[0])
+            first = int(bad[0])
             raise InvalidArgumentError(
-                f"`s` = {flat[i]:.9g} m (index {i}) is not within the profile's arc length "
-                f"[0, {total:.9g}] m",
+                f"`s` = {flat[first]:.9g} m (index {first}) is not within the profile's arc "
+                f"length [0, {total:.9g}] m",
                 argument="s",
-                index=i,
-                value=float(flat[i]),
+                index=first,
+                value=float(flat[first]),
             )
         target = np.clip(flat, 0.0, total)
         s_knots = self.arc_length
