@@ -140,6 +140,12 @@ def test_no_command_says_what_it_runs_and_how_long(monkeypatch, capsys):
     assert "railwear cycle" in err and f"about {cli.CYCLE_MINUTES} minutes" in err
 
 
+def _interruptible() -> None:
+    # A job started in the background of a non-interactive shell (CI, nohup ... &) has
+    # SIGINT ignored, which its children inherit; a user's terminal delivers it.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(tmp_path, *argv):
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     return subprocess.Popen(
@@ -149,6 +155,7 @@ def _start(tmp_path, *argv):
         stderr=subprocess.PIPE,
         env=env,
         text=True,
+        preexec_fn=_interruptible,
     )
 
 
