@@ -21,6 +21,7 @@ specs and error messages. The former flat ``CycleConfig`` fields map to these pa
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import typing
 from collections.abc import Callable, Mapping
@@ -289,21 +290,11 @@ class Cycle:
     @staticmethod
     def fields() -> dict[str, Any]:
         """Return every field's dotted path and type hint (``"wear.scale": float``)."""
-        hints = typing.get_type_hints(Cycle)
-        out: dict[str, Any] = {}
-        for f in dataclasses.fields(Cycle):
-            if f.name in GROUPS:
-                part = typing.get_type_hints(GROUPS[f.name])
-                out.update(
-                    {f"{f.name}.{g.name}": part[g.name] for g in dataclasses.fields(GROUPS[f.name])}
-                )
-            else:
-                out[f.name] = hints[f.name]
-        return out
+        return dict(_field_table())
 
     def value(self, path: str) -> Any:
         """Return the field at the dotted ``path`` (``"wear.scale"``)."""
-        if path not in self.fields():
+        if path not in _field_table():
             raise InvalidArgumentError(_unknown(path), argument=path)
         head, _, rest = path.partition(".")
         obj = getattr(self, head)
@@ -318,7 +309,7 @@ class Cycle:
             An unknown path (with the new path of a former flat field).
 
         """
-        known = self.fields()
+        known = _field_table()
         top: dict[str, Any] = {}  # the values are checked by validate
         parts: dict[str, dict[str, object]] = {}
         for path, v in values.items():
@@ -545,6 +536,23 @@ class Cycle:
                 raise InvalidArgumentError(
                     f"`car_parameters` of the {car} car: {exc}", argument="car_parameters"
                 ) from exc
+
+
+@functools.cache
+def _field_table() -> dict[str, Any]:
+    # Computed once: typing.get_type_hints costs about 1 ms, and sweeps call updated()
+    # and value() several times per run.
+    hints = typing.get_type_hints(Cycle)
+    out: dict[str, Any] = {}
+    for f in dataclasses.fields(Cycle):
+        if f.name in GROUPS:
+            part = typing.get_type_hints(GROUPS[f.name])
+            out.update(
+                {f"{f.name}.{g.name}": part[g.name] for g in dataclasses.fields(GROUPS[f.name])}
+            )
+        else:
+            out[f.name] = hints[f.name]
+    return out
 
 
 #: The former flat ``CycleConfig`` fields whose path changed, and their paths.

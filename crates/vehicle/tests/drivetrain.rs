@@ -157,3 +157,37 @@ fn controller_saturation_accelerates_at_the_envelope() -> Result<(), VehicleErro
     assert!(h.speed[n - 1] > h.speed[0]);
     Ok(())
 }
+
+/// The preset reads the motor car file; these are the numbers it had as constants before
+/// (each sourced in `DrivetrainParams::crh380a`'s documentation), typed in again so that
+/// an edit of motor.toml that moves the drive train, or the gear crate's own presets
+/// drifting from the file, fails here.
+#[test]
+fn preset_read_from_the_motor_car_file_keeps_its_former_numbers() {
+    use railwear_gear::{Coupling, TractionMotor};
+    let r300 = 6.6e3;
+    let car_mass = 43_862.5 + 2.0 * 2400.0 + 4.0 * 1850.0;
+    let former = DrivetrainParams {
+        gear: GearPair::traction_300kmh().expect("gear preset"),
+        backlash_half_gap: 1e-4,
+        mesh_damping_ratio: 0.05,
+        tooth_friction: 0.05,
+        motor: TractionMotor::crh380a().expect("motor preset"),
+        controller: SpeedController::new(1000.0, 200.0, 1.0).expect("controller"),
+        coupling: Coupling::crh380a().expect("coupling preset"),
+        pinion_inertia: 0.1,
+        wheelset_inertia: 123.0 + 5.0,
+        housing_inertia: 30.0,
+        housing_stiffness: 1.8e6,
+        housing_damping: 2e3,
+        wheel_radius: 0.43,
+        wheel_load: car_mass * 9.81 / 8.0,
+        rail_friction: 0.3,
+        contact_curvatures: (0.5 / 0.43, 0.5 / 0.3),
+        axle_mass: car_mass / 4.0,
+        resistance: [0.10 * r300, 0.15 * r300 / V300, 0.75 * r300 / (V300 * V300)],
+        drive: MotorDrive::SetSpeed(V300),
+        rail_contact: true,
+    };
+    assert_eq!(preset(), former);
+}
