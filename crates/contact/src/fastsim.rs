@@ -187,6 +187,19 @@ impl CellFields {
     }
 }
 
+/// One strip across a patch for [`Problem::sweep_strips`].
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Strip {
+    /// Lateral position of the strip's centre line, m.
+    pub y: f64,
+    /// Half-length along the rolling direction, m.
+    pub half_length: f64,
+    /// Width, m.
+    pub width: f64,
+    /// Traction bound at the strip's middle (x = 0), Pa.
+    pub bound_peak: f64,
+}
+
 /// The state of one cell handed to a visitor during the sweep.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Cell {
@@ -357,16 +370,45 @@ impl Problem {
         self.mu * self.normal_force / shape_integral
     }
 
-    /// The FASTSIM sweep; `visit(index, cell)` sees every cell. Allocation-free.
+    /// The FASTSIM sweep over the Hertz ellipse's strips; `visit(index, cell)` sees every
+    /// cell. Allocation-free.
+    #[inline]
+    pub fn sweep<V: FnMut(usize, &Cell)>(&self, grid: Grid, visit: V) -> CreepForces {
+        let (nx, ny) = (grid.nx, grid.ny);
+        let g0 = self.bound_peak(grid);
+        let dy = 2.0 * self.b / ny as f64;
+        let elliptic = self.bound == TractionBound::Elliptic;
+        let strip = |j: usize| {
+            let v = -1.0 + (2 * j + 1) as f64 / ny as f64;
+            let qy = 1.0 - v * v;
+            Strip {
+                y: v * self.b,
+                half_length: self.a * qy.sqrt(),
+                width: dy,
+                bound_peak: if elliptic { g0 * qy.sqrt() } else { g0 * qy },
+            }
+        };
+        self.sweep_strips(ny, nx, strip, visit)
+    }
+
+    /// The FASTSIM sweep over any strips across a patch (`strips` of them, `strip(j)` the
+    /// j-th, each with `nx` cells from its leading to its trailing edge), so that a
+    /// non-elliptic patch runs the same recursion as the ellipse. The flexibilities are
+    /// this problem's; the traction bound along a strip has the shape of
+    /// [`Problem::bound`] times the strip's peak.
     ///
     /// The recursion along x is a serial dependency chain (each cell's traction needs the
     /// previous one), so [`LANES`] strips are marched side by side: their chains are
     /// independent and the processor overlaps them. The slip test is branch-free.
     #[inline]
-    pub fn sweep<V: FnMut(usize, &Cell)>(&self, grid: Grid, mut visit: V) -> CreepForces {
-        let (nx, ny) = (grid.nx, grid.ny);
-        let g0 = self.bound_peak(grid);
-        let dy = 2.0 * self.b / ny as f64;
+    pub fn sweep_strips<S: Fn(usize) -> Strip, V: FnMut(usize, &Cell)>(
+        &self,
+        strips: usize,
+        nx: usize,
+        strip: S,
+        mut visit: V,
+    ) -> CreepForces {
+        let ny = strips;
         let elliptic = self.bound == TractionBound::Elliptic;
         let (mut fx, mut fy, mut mz) = (0.0, 0.0, 0.0);
         let mut j0 = 0;
@@ -379,13 +421,11 @@ impl Problem {
             let mut rate_x = [0.0; LANES];
             for l in 0..LANES {
                 // Lanes past the last strip repeat it; their results are discarded.
-                let j = (j0 + l).min(ny - 1);
-                let v = -1.0 + (2 * j + 1) as f64 / ny as f64;
-                let qy = 1.0 - v * v;
-                y[l] = v * self.b;
-                aj[l] = self.a * qy.sqrt();
-                area[l] = 2.0 * aj[l] / nx as f64 * dy;
-                gl[l] = if elliptic { g0 * qy.sqrt() } else { g0 * qy };
+                let s = strip((j0 + l).min(ny - 1));
+                y[l] = s.y;
+                aj[l] = s.half_length;
+                area[l] = 2.0 * aj[l] / nx as f64 * s.width;
+                gl[l] = s.bound_peak;
                 // Traction rate dp/d(-x) in stick; its x part is constant along a strip.
                 rate_x[l] = self.xi * self.inv_l1 - self.phi * y[l] * self.inv_l3;
             }
