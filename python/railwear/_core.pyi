@@ -108,6 +108,44 @@ def contact_table(
     gauge_depth: float,
     inclination: float,
 ) -> dict[str, _F]: ...
+def nonhertz_patches(
+    wheel_y: _F,
+    wheel_z: _F,
+    rail_y: _F,
+    rail_z: _F,
+    y: float,
+    nominal_radius: float,
+    flange_back: float,
+    taping_line_offset: float,
+    gauge: float,
+    gauge_depth: float,
+    inclination: float,
+    vertical_force: tuple[float, float] | None,
+    vertical_approach: tuple[float, float] | None,
+    samples: int,
+    young: float,
+    poisson: float,
+) -> dict[str, Any]: ...
+def nonhertz_normal(
+    s0: float, ds: float, depth: _F, curvature: _F, young: float, poisson: float
+) -> dict[str, Any] | None: ...
+def nonhertz_creep(
+    s: _F,
+    ds: float,
+    half_length: _F,
+    peak_pressure: _F,
+    normal_force: float,
+    area: float,
+    width: float,
+    centre: float,
+    xi: float,
+    eta: float,
+    phi: float,
+    friction: float,
+    shear_modulus: float,
+    poisson: float,
+    nx: int,
+) -> tuple[float, float, float]: ...
 def gear_preset_traction_300kmh() -> _GearSpec: ...
 def gear_properties(spec: dict[str, float | int]) -> dict[str, float]: ...
 def gear_mesh_stiffness(spec: dict[str, float | int], phase: _F) -> _F: ...

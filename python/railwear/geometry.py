@@ -41,6 +41,7 @@ __all__ = [
     "ContactTable",
     "contact_table",
     "equivalent_conicity",
+    "profile_pair",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -194,6 +195,28 @@ class ContactTable:
         return float(np.interp(0.0, self.y, half))
 
 
+def profile_pair(wheel: Profile, rail: Profile) -> tuple[Profile, Profile]:
+    """Return ``wheel`` and ``rail`` checked for their kinds, both oriented to the field side.
+
+    The contact geometry works in the field-positive orientation of the profile
+    conventions; a profile given towards the gauge side is mirrored.
+
+    Raises
+    ------
+    InvalidArgumentError
+        A profile of the wrong kind (or not a profile).
+
+    """
+    for p, kind in ((wheel, "wheel"), (rail, "rail")):
+        if getattr(p, "kind", None) != kind:
+            raise InvalidArgumentError(
+                f"`{kind}` must be a {kind} profile, got {getattr(p, 'kind', type(p))!r}",
+                argument=kind,
+            )
+    w, r = (p.mirrored() if p.y_towards == "gauge" else p for p in (wheel, rail))
+    return w, r
+
+
 def contact_table(
     wheel: Profile,
     rail: Profile,
@@ -241,14 +264,7 @@ def contact_table(
     ContactTable
 
     """
-    for p, kind in ((wheel, "wheel"), (rail, "rail")):
-        if getattr(p, "kind", None) != kind:
-            raise InvalidArgumentError(
-                f"`{kind}` must be a {kind} profile, got {getattr(p, 'kind', type(p))!r}",
-                argument=kind,
-            )
-    # The geometry works in the field-positive orientation of the profile conventions.
-    wheel, rail = (p.mirrored() if p.y_towards == "gauge" else p for p in (wheel, rail))
+    wheel, rail = profile_pair(wheel, rail)
     ys = np.linspace(-0.012, 0.012, 301) if y is None else finite_array("y", y)
     if ys.ndim != 1 or ys.size == 0:
         raise InvalidArgumentError("`y` must be a non-empty 1-D array", argument="y")

@@ -18,6 +18,7 @@ pub mod fastsim;
 pub mod geometry;
 pub mod hertz;
 pub mod kalker;
+pub mod nonhertz;
 pub mod roots;
 pub mod spline;
 pub mod wear;
@@ -31,7 +32,9 @@ pub use fastsim::{
     fastsim, fastsim_fields, linear_theory, CellFields, CreepForces, FastsimInput, Grid,
     TractionBound,
 };
-pub use geometry::{ContactGeometry, ContactPoint, Mounting, WheelsetContact};
+pub use geometry::{
+    ContactGeometry, ContactPoint, Mounting, RegionSection, SectionPatch, WheelsetContact,
+};
 pub use hertz::{hertz, Elastic, HertzContact, HertzShape};
 pub use kalker::{kalker_coefficients, KalkerCoefficients};
 pub use wear::{

@@ -4,7 +4,7 @@ use crate::errors::argument_error;
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use railwear_contact::TractionBound;
+use railwear_contact::{Mounting, TractionBound};
 
 /// A contiguous float64 numpy array as a slice (the Python layer passes contiguous copies).
 pub fn slice<'a>(
@@ -45,5 +45,38 @@ pub fn bound_from(py: Python<'_>, name: &str) -> PyResult<TractionBound> {
             "traction_bound",
             format!("traction_bound must be 'parabolic' or 'elliptic', not {other:?}"),
         )),
+    }
+}
+
+/// Wheel and rail profile points (y, z) of a geometry call as slices, in that order.
+pub fn profile_slices<'a>(
+    py: Python<'_>,
+    wheel: (&'a PyReadonlyArray1<'_, f64>, &'a PyReadonlyArray1<'_, f64>),
+    rail: (&'a PyReadonlyArray1<'_, f64>, &'a PyReadonlyArray1<'_, f64>),
+) -> PyResult<[&'a [f64]; 4]> {
+    Ok([
+        slice(py, "wheel_y", wheel.0)?,
+        slice(py, "wheel_z", wheel.1)?,
+        slice(py, "rail_y", rail.0)?,
+        slice(py, "rail_z", rail.1)?,
+    ])
+}
+
+/// A wheelset mounting from the geometry calls' arguments.
+pub fn mounting(
+    nominal_radius: f64,
+    flange_back: f64,
+    taping_line_offset: f64,
+    gauge: f64,
+    gauge_depth: f64,
+    inclination: f64,
+) -> Mounting {
+    Mounting {
+        nominal_radius,
+        flange_back,
+        taping_line_offset,
+        gauge,
+        gauge_depth,
+        inclination,
     }
 }

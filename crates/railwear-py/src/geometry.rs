@@ -1,11 +1,11 @@
 //! Bindings of the wheelset-track contact geometry of `railwear-contact`.
 
-use crate::convert::slice;
+use crate::convert::{mounting, profile_slices, slice};
 use crate::errors::contact_error;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use railwear_contact::{ContactGeometry, ContactPoint, Mounting, WheelsetContact};
+use railwear_contact::{ContactGeometry, ContactPoint, WheelsetContact};
 
 /// Accessor of one contact-point quantity.
 type Field = fn(&ContactPoint) -> f64;
@@ -30,19 +30,15 @@ fn contact_table<'py>(
     gauge_depth: f64,
     inclination: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mounting = Mounting {
+    let mounting = mounting(
         nominal_radius,
         flange_back,
         taping_line_offset,
         gauge,
         gauge_depth,
         inclination,
-    };
-    let (wy, wz) = (
-        slice(py, "wheel_y", &wheel_y)?,
-        slice(py, "wheel_z", &wheel_z)?,
     );
-    let (ry, rz) = (slice(py, "rail_y", &rail_y)?, slice(py, "rail_z", &rail_z)?);
+    let [wy, wz, ry, rz] = profile_slices(py, (&wheel_y, &wheel_z), (&rail_y, &rail_z))?;
     let ys = slice(py, "y", &y)?;
     let rows = py
         .detach(|| ContactGeometry::new(wy, wz, ry, rz, mounting).and_then(|g| g.table(ys, yaw)))

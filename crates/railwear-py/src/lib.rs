@@ -7,6 +7,7 @@ mod convert;
 mod errors;
 mod gear;
 mod geometry;
+mod nonhertz;
 mod vehicle;
 mod wear;
 
@@ -19,6 +20,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("STEEL_POISSON", railwear_contact::hertz::STEEL_POISSON)?;
     contact::register(m)?;
     geometry::register(m)?;
+    nonhertz::register(m)?;
     gear::register(m)?;
     vehicle::register(m)?;
     wear::register(m)?;

@@ -38,12 +38,15 @@
 //! This module prepares a profile pair on its mounting ([`ContactGeometry::new`]);
 //! `search` finds the contacts of a pose ([`ContactGeometry::solve`]).
 
-use crate::error::{ContactError, Result};
+use crate::error::{finite, positive, ContactError, Result};
 use crate::roots::illinois;
 use crate::spline::CubicSpline;
 use rayon::prelude::*;
 
 mod search;
+mod sections;
+
+pub use sections::{RegionSection, SectionPatch};
 
 /// Mounting of a wheelset on a track.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -179,7 +179,7 @@ impl ContactGeometry {
     }
 
     /// Starting value of the rail parameter for lateral position `local` (rail frame).
-    fn lookup_u(&self, local: f64) -> f64 {
+    pub(super) fn lookup_u(&self, local: f64) -> f64 {
         local.clamp(self.rail_range.0, self.rail_range.1)
     }
 

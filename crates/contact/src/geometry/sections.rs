@@ -1,0 +1,393 @@
+//! The profiles' overlap at a solved pose, region by region, sampled in each region's
+//! tangent plane: the input of the non-Hertzian contact ([`crate::nonhertz`]).
+//!
+//! At zero yaw the lowest line of the wheel (the bottom of each of its circles) lies in
+//! the plane of the axle, so the overlap of a wheel and its rail is that of two curves in
+//! the cross-section. Pressing the wheelset down by a vertical approach makes the wheel
+//! curve cut into the rail's: each connected range of lateral positions where it lies
+//! below is one region, a lens between the curves' two crossings. The region's tangent
+//! plane is along the chord between the crossings (for a symmetric lens, the common
+//! tangent direction at its deepest point); its overlap h(s) is measured along the normal
+//! of that plane, at points s along it.
+
+use super::*;
+use crate::hertz::Elastic;
+use crate::nonhertz::{normal_patch, Interpenetration, NormalPatch};
+
+/// The overlap of one region, sampled across its tangent plane.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RegionSection {
+    /// Lateral coordinate of the first sample along the tangent (m), from the chord's
+    /// middle, positive towards the field side; and the spacing.
+    pub s0: f64,
+    pub ds: f64,
+    /// Overlap along the normal, m (positive inside the lens).
+    pub depth: Vec<f64>,
+    /// Longitudinal relative curvature, 1/m: the wheel circle's, seen along the normal.
+    pub curvature: Vec<f64>,
+    /// Wheel- and rail-profile positions (their own y_w, y_r) under each sample, m.
+    pub wheel_y: Vec<f64>,
+    pub rail_y: Vec<f64>,
+    /// Rolling radius of the wheel under each sample, m.
+    pub rolling_radius: Vec<f64>,
+    /// The chord's middle in the track frame, (Y, Z), m.
+    pub origin: [f64; 2],
+    /// Angle of the tangent plane, rad: the contact angle, positive towards the flange.
+    pub contact_angle: f64,
+}
+
+impl RegionSection {
+    /// The overlap as the non-Hertzian solver reads it.
+    pub fn interpenetration(&self) -> Interpenetration<'_> {
+        Interpenetration {
+            s0: self.s0,
+            ds: self.ds,
+            depth: &self.depth,
+            curvature: &self.curvature,
+        }
+    }
+
+    /// Interpolated value of `field` (one of this section's per-sample vectors) at `s`.
+    pub fn at(&self, field: &[f64], s: f64) -> f64 {
+        let t = ((s - self.s0) / self.ds).clamp(0.0, (field.len() - 1) as f64);
+        let i = (t as usize).min(field.len() - 2);
+        let f = t - i as f64;
+        field[i] + f * (field[i + 1] - field[i])
+    }
+}
+
+/// One non-Hertzian patch of a wheel: its section and its normal solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionPatch {
+    pub section: RegionSection,
+    pub patch: NormalPatch,
+}
+
+/// Share of the lens's chord sampled beyond each of its ends, so that the sampled
+/// overlap is closed.
+const END_MARGIN: f64 = 0.15;
+
+/// Wheel-side data of the cross-section of side `side` (+1 left, -1 right) at a pose.
+struct Section<'a> {
+    g: &'a ContactGeometry,
+    /// +1 left, -1 right.
+    sign: f64,
+    y: f64,
+    cr: f64,
+    sr: f64,
+    zc: f64,
+}
+
+impl Section<'_> {
+    /// Wheel point (Y, Z) of profile position y_w in the side frame, its derivative, the
+    /// rolling radius and the downward radial direction (Y, Z).
+    fn wheel(&self, yw: f64) -> ([f64; 2], [f64; 2], f64, [f64; 2]) {
+        let [f, df, _] = self.g.wheel.eval(yw);
+        let r = self.g.m.nominal_radius + f;
+        let lat = self.g.taping_y + yw;
+        let p = [
+            self.y + lat * self.cr + r * self.sr,
+            self.zc + lat * self.sr - r * self.cr,
+        ];
+        let d = [self.cr + df * self.sr, self.sr - df * self.cr];
+        (p, d, r, [self.sr, -self.cr])
+    }
+
+    /// Height of the rail above the wheel point of profile position y_w (m; positive
+    /// where they overlap), on the splines.
+    fn vertical_overlap(&self, yw: f64) -> f64 {
+        let g = self.g;
+        let (p, ..) = self.wheel(yw);
+        let (ca, sa) = (g.m.inclination.cos(), g.m.inclination.sin());
+        let local = p[0] - g.rail_shift_y;
+        let u = invert_rail(&g.rail, g.rail_range, ca, sa, local, g.lookup_u(local));
+        if (u * ca - g.rail.eval(u)[0] * sa - local).abs() > 1e-9 {
+            return f64::NEG_INFINITY; // beside the rail head
+        }
+        self.rail(u).0[1] - p[1]
+    }
+
+    /// Rail point (Y, Z) of rail parameter u in the side frame and its derivative.
+    fn rail(&self, u: f64) -> ([f64; 2], [f64; 2]) {
+        let (ca, sa) = (self.g.m.inclination.cos(), self.g.m.inclination.sin());
+        let [f, df, _] = self.g.rail.eval(u);
+        (
+            [
+                self.g.rail_shift_y + u * ca - f * sa,
+                self.g.rail_shift_z + u * sa + f * ca,
+            ],
+            [ca - df * sa, sa + df * ca],
+        )
+    }
+}
+
+/// Parameter t near `start` in `range` at which `point(t)` projects to `target` on the
+/// unit vector `dir` from `origin` (Newton, the projection increasing with t).
+fn project(
+    point: impl Fn(f64) -> ([f64; 2], [f64; 2]),
+    origin: [f64; 2],
+    dir: [f64; 2],
+    target: f64,
+    start: f64,
+    range: (f64, f64),
+) -> Option<f64> {
+    let mut t = start;
+    for _ in 0..60 {
+        let (p, d) = point(t);
+        let f = (p[0] - origin[0]) * dir[0] + (p[1] - origin[1]) * dir[1] - target;
+        let df = d[0] * dir[0] + d[1] * dir[1];
+        if df <= 0.0 {
+            return None;
+        }
+        let step = f / df;
+        t = (t - step).clamp(range.0, range.1);
+        if step.abs() < 1e-14 {
+            return Some(t);
+        }
+    }
+    None
+}
+
+impl ContactGeometry {
+    /// The overlap regions of wheel `side` (0 left, 1 right) when the wheelset of the
+    /// solved pose `pose` (zero yaw) is pressed down by `vertical_approach` (m), each
+    /// sampled with `samples` points across its lens.
+    pub fn overlap_regions(
+        &self,
+        pose: &WheelsetContact,
+        side: usize,
+        vertical_approach: f64,
+        samples: usize,
+    ) -> Result<Vec<RegionSection>> {
+        if side > 1 {
+            return Err(ContactError::InvalidArgument {
+                name: "side",
+                value: side as f64,
+                reason: "must be 0 (left) or 1 (right)",
+            });
+        }
+        finite("vertical_approach", vertical_approach)?;
+        if pose.yaw != 0.0 {
+            return Err(ContactError::InvalidArgument {
+                name: "yaw",
+                value: pose.yaw,
+                reason: "the overlap sections are for poses at zero yaw",
+            });
+        }
+        if !(8..=100_000).contains(&samples) {
+            return Err(ContactError::InvalidArgument {
+                name: "samples",
+                value: samples as f64,
+                reason: "must be 8 to 100000 samples across a region",
+            });
+        }
+        let sign = if side == 0 { 1.0 } else { -1.0 };
+        let roll = sign * pose.roll;
+        let sec = Section {
+            g: self,
+            sign,
+            y: sign * pose.y,
+            cr: roll.cos(),
+            sr: roll.sin(),
+            zc: self.m.nominal_radius + pose.z - vertical_approach,
+        };
+        // Vertical overlap over the wheel's samples; its runs are the regions.
+        let n = self.samples.len();
+        let overlap: Vec<(f64, f64)> = self
+            .samples
+            .iter()
+            .map(|&(yw, _, _)| {
+                let (p, ..) = sec.wheel(yw);
+                (yw, self.lookup.height(p[0]) - p[1])
+            })
+            .collect();
+        let mut regions = Vec::new();
+        let mut k = 0;
+        while k < n {
+            if overlap[k].1.is_nan() || overlap[k].1 <= 0.0 {
+                k += 1;
+                continue;
+            }
+            let start = k;
+            while k < n && overlap[k].1 > 0.0 {
+                k += 1;
+            }
+            if start == 0 || k == n {
+                return Err(ContactError::OutOfRange {
+                    what: "overlap regions",
+                    reason: "the wheel overlaps the rail up to the end of its profile",
+                });
+            }
+            // The crossings, between the last sample outside and the first inside, on the
+            // splines (the coarse lookup only finds them).
+            let cut = |out: usize, inside: usize| {
+                let (mut lo, mut hi) = (overlap[out].0, overlap[inside].0);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if sec.vertical_overlap(mid) > 0.0 {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                0.5 * (lo + hi)
+            };
+            let (yw_a, yw_b) = (cut(start - 1, start), cut(k, k - 1));
+            // The chord's ends are on both curves, so the overlap closes within a small
+            // margin; widen it where the crossings' curves part only slowly.
+            let mut margin = END_MARGIN;
+            let region = loop {
+                let r = self.region(&sec, (yw_a, yw_b), samples, margin)?;
+                let open = r.depth.first().is_some_and(|&h| h > 0.0)
+                    || r.depth.last().is_some_and(|&h| h > 0.0);
+                if !open || margin > 2.0 {
+                    break r;
+                }
+                margin *= 2.0;
+            };
+            regions.push(region);
+        }
+        Ok(regions)
+    }
+
+    /// One region between the wheel positions of its crossings.
+    fn region(
+        &self,
+        sec: &Section,
+        (yw_a, yw_b): (f64, f64),
+        samples: usize,
+        margin: f64,
+    ) -> Result<RegionSection> {
+        let (sign, wheel_range) = (sec.sign, self.wheel.range());
+        let (pa, ..) = sec.wheel(yw_a);
+        let (pb, ..) = sec.wheel(yw_b);
+        let chord = [pb[0] - pa[0], pb[1] - pa[1]];
+        let len = chord[0].hypot(chord[1]);
+        let t = [chord[0] / len, chord[1] / len];
+        // Normal from the rail into the wheel (upwards).
+        let nrm = [-t[1], t[0]];
+        let origin = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+        let count = samples + 2 * ((samples as f64 * margin).ceil() as usize);
+        let ds = len * (1.0 + 2.0 * margin) / (count - 1) as f64;
+        let s0 = -0.5 * (count - 1) as f64 * ds;
+        let (ca, sa) = (self.m.inclination.cos(), self.m.inclination.sin());
+        let mut out = RegionSection {
+            s0,
+            ds,
+            origin: [sign * origin[0], origin[1]],
+            contact_angle: t[1].atan2(t[0]),
+            ..RegionSection::default()
+        };
+        let lost = || ContactError::OutOfRange {
+            what: "overlap regions",
+            reason: "a profile turns back on itself across a contact region",
+        };
+        // Both Newton searches start at the lens's first crossing.
+        let mut yw = yw_a;
+        let mut u = invert_rail(
+            &self.rail,
+            self.rail_range,
+            ca,
+            sa,
+            pa[0] - self.rail_shift_y,
+            self.lookup_u(pa[0] - self.rail_shift_y),
+        );
+        for k in 0..count {
+            let s = s0 + k as f64 * ds;
+            yw = project(
+                |w| {
+                    let (p, d, ..) = sec.wheel(w);
+                    (p, d)
+                },
+                origin,
+                t,
+                s,
+                yw,
+                wheel_range,
+            )
+            .ok_or_else(lost)?;
+            u = project(|v| sec.rail(v), origin, t, s, u, self.rail_range).ok_or_else(lost)?;
+            let (pw, _, r, down) = sec.wheel(yw);
+            let (pr, _) = sec.rail(u);
+            let height = |p: [f64; 2]| (p[0] - origin[0]) * nrm[0] + (p[1] - origin[1]) * nrm[1];
+            out.depth.push(height(pr) - height(pw));
+            // Along the rolling direction the wheel surface rises towards the axle by
+            // x²/(2r), against its downward radial direction.
+            let rise = -(down[0] * nrm[0] + down[1] * nrm[1]);
+            out.curvature.push(rise / (2.0 * r));
+            out.wheel_y.push(yw);
+            out.rail_y.push(u);
+            out.rolling_radius.push(r);
+        }
+        Ok(out)
+    }
+
+    /// The non-Hertzian patches of wheel `side` at vertical approach `vertical_approach`
+    /// (see [`ContactGeometry::overlap_regions`]), with their normal solutions.
+    pub fn patches(
+        &self,
+        pose: &WheelsetContact,
+        side: usize,
+        vertical_approach: f64,
+        samples: usize,
+        elastic: &Elastic,
+    ) -> Result<Vec<SectionPatch>> {
+        let mut out = Vec::new();
+        for section in self.overlap_regions(pose, side, vertical_approach, samples)? {
+            if let Some(patch) = normal_patch(&section.interpenetration(), elastic)? {
+                out.push(SectionPatch { section, patch });
+            }
+        }
+        Ok(out)
+    }
+
+    /// The patches of wheel `side` under the vertical load `vertical_force` (N): the
+    /// vertical approach at which the patches' normal forces carry it (their vertical
+    /// components; the creep forces' are left out), and the patches there.
+    pub fn patches_at_load(
+        &self,
+        pose: &WheelsetContact,
+        side: usize,
+        vertical_force: f64,
+        samples: usize,
+        elastic: &Elastic,
+    ) -> Result<(f64, Vec<SectionPatch>)> {
+        positive("vertical_force", vertical_force)?;
+        let carried = |p: &[SectionPatch]| -> f64 {
+            p.iter()
+                .map(|sp| sp.patch.normal_force * sp.section.contact_angle.cos())
+                .sum()
+        };
+        // The load grows about as dz^1.5 (and jumps in slope where a patch appears): a
+        // bracketed search on Q^(2/3), nearly linear in dz.
+        let target = vertical_force.powf(2.0 / 3.0);
+        let mut failure = None;
+        let mut f = |dz: f64| match self.patches(pose, side, dz, samples, elastic) {
+            Ok(p) => carried(&p).powf(2.0 / 3.0) - target,
+            Err(e) => {
+                failure.get_or_insert(e);
+                f64::NAN
+            }
+        };
+        let (lo, flo) = (0.0, -target);
+        let mut hi = 5e-5;
+        let mut fhi = f(hi);
+        let mut doublings = 0;
+        while fhi < 0.0 && doublings < 40 {
+            hi *= 2.0;
+            fhi = f(hi);
+            doublings += 1;
+        }
+        if fhi.is_nan() || fhi < 0.0 {
+            return Err(failure.unwrap_or(ContactError::OutOfRange {
+                what: "non-Hertzian contact",
+                reason: "no vertical approach carries this load",
+            }));
+        }
+        let dz = illinois(&mut f, lo, hi, flo, fhi, 1e-13);
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        Ok((dz, self.patches(pose, side, dz, samples, elastic)?))
+    }
+}

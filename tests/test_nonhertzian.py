@@ -1,0 +1,189 @@
+"""Non-Hertzian contact: the Hertz limit, invariants, the load balance and bad input."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from railwear import contact, geometry, nonhertzian, profiles
+from railwear.errors import InvalidArgumentError
+from railwear.materials import STEEL_POISSON, STEEL_SHEAR_MODULUS
+from railwear.profiles import Profile
+
+ALPHA = math.atan(1 / 40)
+
+
+def hertzian_overlap(a_curv, b_curv, approach, samples):
+    """The overlap of the gap A x^2 + B s^2 at ``approach``, over 1.5 overlap widths."""
+    half = 1.5 * math.sqrt(approach / b_curv)
+    s = np.linspace(-half, half, samples)
+    return s, approach - b_curv * s * s
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    a_curv=st.floats(0.3, 5.0),
+    log_ratio=st.floats(math.log(0.05), math.log(20.0)),
+    load=st.floats(5e3, 2e5),
+)
+def test_a_hertzian_gap_gives_the_hertz_solution(a_curv, log_ratio, load):
+    # The claim of nonhertzian.DEFAULT_SAMPLES: with 400 samples across the region the
+    # force and the pressure maximum are within 0.5 % of Hertz, the extents within 1 %.
+    b_curv = a_curv * math.exp(log_ratio)
+    hz = contact.hertz(a_curv, b_curv, load)
+    s, depth = hertzian_overlap(a_curv, b_curv, float(hz.approach), nonhertzian.DEFAULT_SAMPLES)
+    p = nonhertzian.normal_patch(s, depth, a_curv)
+    assert p is not None
+    assert p.normal_force == pytest.approx(load, rel=5e-3)
+    assert p.max_pressure == pytest.approx(float(hz.p0), rel=5e-3)
+    assert p.half_length.max() == pytest.approx(float(hz.a), rel=1e-2)
+    assert 0.5 * p.width == pytest.approx(float(hz.b), rel=1e-2)
+    assert p.area == pytest.approx(math.pi * float(hz.a * hz.b), rel=1e-2)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    approach=st.floats(1e-6, 2e-4),
+    factor=st.floats(1.05, 3.0),
+    skew=st.floats(-0.5, 0.5),
+)
+def test_the_force_grows_with_the_approach(approach, factor, skew):
+    # A non-Hertzian gap (a cubic term makes the region lopsided): a deeper overlap of the
+    # same surfaces never carries less.
+    def solve(d):
+        s = np.linspace(-0.02, 0.02, 801)
+        gap = 2.0 * s * s + skew * 60.0 * s**3 + 400.0 * s**4
+        return nonhertzian.normal_patch(s, d - gap, 1.1)
+
+    lo, hi = solve(approach), solve(approach * factor)
+    assert lo is not None and hi is not None
+    assert hi.normal_force > lo.normal_force
+    assert hi.area > lo.area
+
+
+def circle_rail(radius=0.3):
+    """A rail head of one crown radius, its sides falling away steeply beyond 25 mm."""
+    y = np.linspace(-0.036, 0.036, 1441)
+    z = -(radius - np.sqrt(radius**2 - np.minimum(np.abs(y), 0.025) ** 2))
+    z -= 17.0 * np.maximum(np.abs(y) - 0.025, 0.0) ** 1.5
+    return Profile(y, z, "rail", name="R300 crown")
+
+
+def cone_wheel(slope=1 / 40):
+    y = np.linspace(-0.070, 0.060, 1301)
+    return Profile(y, -slope * y, "wheel", name="cone 1:40")
+
+
+def test_a_cone_on_a_crown_gives_hertz_with_the_geometrys_curvatures():
+    # The whole chain: the geometry's overlap of a 1:40 cone on a 300 mm crown (inclined
+    # 1:40) is Hertzian; its patches carry the Hertz force of their normal approach.
+    wheel, rail = cone_wheel(), circle_rail()
+    table = geometry.contact_table(wheel, rail, y=np.array([0.0]), rail_inclination=ALPHA)
+    shape = contact.hertz_shape(table.primary.curvature_a[0, 0], table.primary.curvature_b[0, 0])
+    c = nonhertzian.patches(wheel, rail, 0.0, vertical_approach=6e-5, rail_inclination=ALPHA)
+    for p in c.patches:
+        normal_approach = 6e-5 * math.cos(p.contact_angle)
+        assert p.approach == pytest.approx(normal_approach, rel=1e-3)
+        n_hertz = float(shape.normal_force(normal_approach))
+        assert p.normal_force == pytest.approx(n_hertz, rel=5e-3)
+    assert len(c.of_side(0)) == len(c.of_side(1)) == 1
+
+
+@pytest.fixture(scope="module")
+def s1002():
+    return profiles.load("S1002"), profiles.load("60E1")
+
+
+def test_a_centred_wheelset_has_equal_patches_and_a_shift_mirrors_them(s1002):
+    wheel, rail = s1002
+    c = nonhertzian.patches(wheel, rail, 0.0, vertical_force=60e3, flange_back=1.360)
+    (left,), (right,) = c.of_side(0), c.of_side(1)
+    assert left.normal_force == pytest.approx(right.normal_force, rel=1e-9)
+    assert left.max_pressure == pytest.approx(right.max_pressure, rel=1e-9)
+    np.testing.assert_allclose(left.half_length, right.half_length, rtol=1e-9, atol=1e-12)
+    plus = nonhertzian.patches(wheel, rail, 0.003, vertical_force=60e3, flange_back=1.360)
+    minus = nonhertzian.patches(wheel, rail, -0.003, vertical_force=60e3, flange_back=1.360)
+    for a, b in ((plus.of_side(0), minus.of_side(1)), (plus.of_side(1), minus.of_side(0))):
+        assert [p.normal_force for p in a] == pytest.approx([p.normal_force for p in b], 1e-9)
+        assert [p.wheel_position for p in a] == pytest.approx(
+            [p.wheel_position for p in b], abs=1e-9
+        )
+
+
+@pytest.mark.parametrize("y", [0.0, 0.004, 0.0055, 0.007])
+def test_the_patches_carry_the_vertical_load(s1002, y):
+    wheel, rail = s1002
+    loads = (70e3, 55e3)
+    c = nonhertzian.patches(wheel, rail, y, vertical_force=loads, flange_back=1.360)
+    for side, q in enumerate(loads):
+        carried = sum(p.normal_force * math.cos(p.contact_angle) for p in c.of_side(side))
+        assert carried == pytest.approx(q, rel=1e-6)
+    # Flange contact on the left wheel beyond the flange's onset: a steep, narrow patch.
+    if y >= 0.007:
+        (flange,) = c.of_side(0)
+        assert math.degrees(flange.contact_angle) > 50.0
+        assert flange.width < 0.2 * 2 * flange.half_length.max()
+
+
+def test_creep_forces_have_their_limits(s1002):
+    wheel, rail = s1002
+    c = nonhertzian.patches(wheel, rail, 0.0, vertical_force=60e3, flange_back=1.360)
+    p = c.patches[0]
+    mu, n = 0.3, p.normal_force
+    # Small creepage, all stick: each strip carries the traction rate xi / L1 over its
+    # length, Fx = -(xi / L1) sum 2 x_l^2 ds, with L1 = 8 a / (3 C11 G) of the patch's
+    # flexibility ellipse (on an ellipse this is Kalker's linear theory).
+    a_e, b_e = p.area / (math.pi * 0.5 * p.width), 0.5 * p.width
+    k = contact.kalker_coefficients(a_e, b_e, STEEL_POISSON)
+    l1 = 8 * a_e / (3 * float(k.c11) * STEEL_SHEAR_MODULUS)
+    xi = 1e-6
+    f = p.creep_forces(xi, 0.0, 0.0, friction=mu, cells=80)
+    linear = -xi / l1 * 2 * np.sum(p.half_length**2) * p.ds
+    assert float(f.fx) == pytest.approx(linear, rel=1e-3)
+    # Large creepage: full sliding at mu N, opposite to the creepage.
+    f = p.creep_forces(-0.05, 0.0, 0.0, friction=mu, cells=80)
+    assert float(f.fx) == pytest.approx(mu * n, rel=1e-6)
+    # Odd in the creepages.
+    a, b = p.creep_forces(1e-3, -5e-4, 0.2), p.creep_forces(-1e-3, 5e-4, -0.2)
+    assert float(a.fx) == pytest.approx(-float(b.fx), rel=1e-9)
+    assert float(a.fy) == pytest.approx(-float(b.fy), rel=1e-9)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    xi=st.floats(-0.02, 0.02),
+    eta=st.floats(-0.02, 0.02),
+    phi=st.floats(-3.0, 3.0),
+)
+def test_creep_forces_never_exceed_friction(xi, eta, phi):
+    s, depth = hertzian_overlap(1.1, 0.4, 8e-5, 301)
+    p = nonhertzian.normal_patch(s, depth, 1.1)
+    assert p is not None
+    f = p.creep_forces(xi, eta, phi, friction=0.35)
+    assert math.hypot(float(f.fx), float(f.fy)) <= 0.35 * p.normal_force * (1 + 1e-9)
+
+
+def test_bad_input_is_refused_by_name(s1002):
+    wheel, rail = s1002
+    s, depth = hertzian_overlap(1.0, 1.0, 5e-5, 101)
+    bad = depth.copy()
+    bad[50] = np.nan
+    with pytest.raises(InvalidArgumentError, match="depth"):
+        nonhertzian.normal_patch(s, bad, 1.0)
+    with pytest.raises(InvalidArgumentError, match="curvature"):
+        nonhertzian.normal_patch(s, depth, -1.0)
+    with pytest.raises(InvalidArgumentError, match="end of the sampled section"):
+        nonhertzian.normal_patch(s, depth + 1.0, 1.0)
+    with pytest.raises(InvalidArgumentError, match="equal steps"):
+        nonhertzian.normal_patch(s**3, depth, 1.0)
+    assert nonhertzian.normal_patch(s, depth - 1.0, 1.0) is None
+    with pytest.raises(InvalidArgumentError, match="vertical_force"):
+        nonhertzian.patches(wheel, rail, 0.0, vertical_force=-1.0)
+    with pytest.raises(InvalidArgumentError, match="exactly one"):
+        nonhertzian.patches(wheel, rail, 0.0)
+    with pytest.raises(InvalidArgumentError, match="wheel"):
+        nonhertzian.patches(rail, rail, 0.0, vertical_force=1e4)
+    with pytest.raises(InvalidArgumentError, match="cells"):
+        nonhertzian.normal_patch(s, depth, 1.0).creep_forces(0.0, 0.0, 0.0, cells=1)
