@@ -19,7 +19,7 @@ use railwear_vehicle::run::{
     run_car, CarHistory, Integration, SafetyLimits, CONTACT_FIELDS, GEAR_FIELDS, GEAR_STATISTICS,
 };
 use railwear_vehicle::track::Track;
-use railwear_vehicle::wheelrail::{ContactLaw, ContactTable};
+use railwear_vehicle::wheelrail::{ContactLaw, ContactModel, ContactTable};
 use railwear_vehicle::AdaptiveOptions;
 use railwear_vehicle::VehicleError;
 
@@ -342,7 +342,7 @@ fn car_render(text: &str, file: &str, parameters: &Bound<'_, PyDict>) -> PyResul
 /// Runs the car of the car file `text` on a track; returns a dict of arrays (contacts
 /// shaped (samples, wheels, 2, fields), coordinates (samples, dof)).
 #[pyfunction]
-#[pyo3(signature = (text, file, parameters, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral, drive_substeps, integrator, rtol, atol))]
+#[pyo3(signature = (text, file, parameters, wheel_y, wheel_z, rail_y, rail_z, mounting, track_s0, track_ds, curvature, cant, irr_s0, irr_ds, irregularity, speed, s_start, duration, dt, output_every, mu, table_y_max, table_dy, quotient_limit, initial_lateral, drive_substeps, integrator, rtol, atol, contact_model="hertz"))]
 #[allow(clippy::too_many_arguments)]
 fn car_simulate<'py>(
     py: Python<'py>,
@@ -375,8 +375,23 @@ fn car_simulate<'py>(
     integrator: &str,
     rtol: f64,
     atol: f64,
+    contact_model: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let spec = built_car(text, file, parameters)?.spec;
+    let wheel_load = spec.static_wheel_load();
+    let contact_model = match contact_model {
+        "hertz" => ContactModel::Hertz,
+        "kik-piotrowski" => ContactModel::KikPiotrowski {
+            reference_load: wheel_load,
+        },
+        other => {
+            return Err(crate::errors::argument_error(
+                py,
+                "contact_model",
+                format!("unknown contact model `{other}`: \"hertz\" or \"kik-piotrowski\""),
+            ))
+        }
+    };
     let integration = match integrator {
         "rk4" => Integration::Rk4 { drive_substeps },
         "dopri5" => Integration::Adaptive(AdaptiveOptions {
@@ -418,11 +433,17 @@ fn car_simulate<'py>(
     for (k, a) in irregularity.iter().enumerate() {
         irr[k] = slice(py, names[k], a)?.to_vec();
     }
-    let wheel_load = spec.static_wheel_load();
     let hist = py
         .detach(|| -> Result<(CarHistory, usize), VehicleError> {
-            let table =
-                ContactTable::build((wy, wz), (ry, rz), m, table_y_max, table_dy, STEEL_POISSON)?;
+            let table = ContactTable::build(
+                (wy, wz),
+                (ry, rz),
+                m,
+                table_y_max,
+                table_dy,
+                STEEL_POISSON,
+                contact_model,
+            )?;
             let track = Track::new(track_s0, track_ds, kappa, phi, irr_s0, irr_ds, irr)?;
             let law = ContactLaw {
                 mu,

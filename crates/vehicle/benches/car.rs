@@ -8,7 +8,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use railwear_contact::Mounting;
 use railwear_vehicle::car::CarModel;
 use railwear_vehicle::track::Track;
-use railwear_vehicle::wheelrail::{ContactLaw, ContactTable};
+use railwear_vehicle::wheelrail::{ContactLaw, ContactModel, ContactTable};
 use railwear_vehicle::{preset, Rk4, System};
 use std::hint::black_box;
 
@@ -37,7 +37,16 @@ fn model(motor: bool) -> Option<(CarModel, Vec<f64>)> {
         inclination: (1.0f64 / 40.0).atan(),
     };
     let poisson = railwear_contact::hertz::STEEL_POISSON;
-    let table = ContactTable::build((&wy, &wz), (&ry, &rz), mounting, 0.014, 5e-5, poisson).ok()?;
+    let table = ContactTable::build(
+        (&wy, &wz),
+        (&ry, &rz),
+        mounting,
+        0.014,
+        5e-5,
+        poisson,
+        ContactModel::Hertz,
+    )
+    .ok()?;
     let n = 20_001;
     let s: Vec<f64> = (0..n).map(|i| i as f64 * 0.05).collect();
     let wave = |a: f64| {

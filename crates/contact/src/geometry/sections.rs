@@ -47,6 +47,14 @@ impl RegionSection {
         }
     }
 
+    /// Track-frame point (Y, Z) at tangent-plane coordinate `s` of wheel `side` (0 left,
+    /// 1 right), m.
+    pub fn track_point(&self, s: f64, side: usize) -> [f64; 2] {
+        let sign = if side == 0 { 1.0 } else { -1.0 };
+        let (sg, cg) = self.contact_angle.sin_cos();
+        [self.origin[0] + sign * s * cg, self.origin[1] + s * sg]
+    }
+
     /// Interpolated value of `field` (one of this section's per-sample vectors) at `s`.
     pub fn at(&self, field: &[f64], s: f64) -> f64 {
         let t = ((s - self.s0) / self.ds).clamp(0.0, (field.len() - 1) as f64);

@@ -17,9 +17,13 @@
 use crate::VehicleError;
 use railwear_contact::{CreepTable, KalkerCoefficients};
 
+mod nonhertzian;
 mod table;
 
-pub use table::{ContactTable, SECOND_CONTACT_FADE, SECOND_CONTACT_FADE_GAP, TABLE_MEMO};
+pub use nonhertzian::TABLE_SAMPLES;
+pub use table::{
+    ContactModel, ContactTable, SECOND_CONTACT_FADE, SECOND_CONTACT_FADE_GAP, TABLE_MEMO,
+};
 use table::{FIELDS, F_A, F_ARM, F_B, F_C, F_C11, F_C22, F_C23, F_GAMMA, F_GAP, F_H, F_R, F_WY};
 
 /// Lateral distance between the rails' running lines (m), for their cross-level angle:

@@ -1,8 +1,12 @@
 //! The contact table: the rigid contact geometry of a profile pair on a grid of lateral
 //! displacements, with the Hertz shape of every contact, built once per profile pair.
 
+use super::nonhertzian;
 use super::*;
-use railwear_contact::{kalker_coefficients, ContactGeometry, Elastic, HertzShape, Mounting};
+use railwear_contact::{
+    kalker_coefficients, ContactGeometry, Elastic, HertzShape, Mounting, WheelsetContact,
+};
+use rayon::prelude::*;
 use std::collections::VecDeque;
 use std::sync::{Mutex, OnceLock};
 
@@ -34,6 +38,22 @@ pub(super) const F_C11: usize = 9; // Kalker's C11, C22, C23 for the entry's b/a
 pub(super) const F_C22: usize = 10;
 pub(super) const F_C23: usize = 11;
 
+/// How the table turns the rigid contact geometry into contacts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactModel {
+    /// A Hertz ellipse at each rigid contact point, from the profiles' curvatures there.
+    Hertz,
+    /// The non-Hertzian patches of the profiles' overlap (Kik–Piotrowski, see
+    /// [`railwear_contact::nonhertz`]) under `reference_load` per wheel (N), each entered
+    /// as its equivalent contact: placed at its pressure centre, in its tangent plane,
+    /// with the ellipse of its area and width and a force–approach law through its
+    /// solution (see [`super::nonhertzian`]).
+    KikPiotrowski {
+        /// Load per wheel at which the patches are solved, N.
+        reference_load: f64,
+    },
+}
+
 /// Rigid contact geometry of one profile pair, tabulated for the time loop.
 #[derive(Debug, Clone)]
 pub struct ContactTable {
@@ -49,7 +69,8 @@ impl ContactTable {
     /// Builds the table for the wheel and rail profiles (points in metres, the geometry
     /// crate's conventions) on `mounting`, over lateral displacements from -`y_max` to
     /// `y_max` in steps of `dy` (m), for steel of Poisson's ratio `poisson` (Kalker's
-    /// coefficients are tabulated too: they depend on the ellipse's b/a only).
+    /// coefficients are tabulated too: they depend on the ellipse's b/a only), with the
+    /// contact `model`'s patches.
     ///
     /// Remembered: the last [`TABLE_MEMO`] tables built in this process are kept with
     /// their inputs, and the same inputs (bit for bit) get a copy instead of a new build.
@@ -62,8 +83,16 @@ impl ContactTable {
         y_max: f64,
         dy: f64,
         poisson: f64,
+        model: ContactModel,
     ) -> Result<Self, VehicleError> {
         let m = mounting;
+        let (model_code, reference_load) = match model {
+            ContactModel::Hertz => (0.0, 0.0),
+            ContactModel::KikPiotrowski { reference_load } => {
+                crate::positive("reference_load", reference_load)?;
+                (1.0, reference_load)
+            }
+        };
         let scalars = [
             m.nominal_radius,
             m.flange_back,
@@ -74,6 +103,8 @@ impl ContactTable {
             y_max,
             dy,
             poisson,
+            model_code,
+            reference_load,
         ];
         let key: Vec<u64> = [wheel.0, wheel.1, rail.0, rail.1, &scalars[..]]
             .iter()
@@ -97,7 +128,7 @@ impl ContactTable {
         crate::positive("dy", dy)?;
         let geom = ContactGeometry::new(wheel.0, wheel.1, rail.0, rail.1, mounting)
             .map_err(|e| model_error(format!("contact geometry: {e}")))?;
-        let table = Self::tabulate(&geom, mounting.nominal_radius, y_max, dy, poisson)?;
+        let table = Self::tabulate(&geom, mounting.nominal_radius, y_max, dy, poisson, model)?;
         let mut entries = memo.lock().unwrap_or_else(|e| e.into_inner());
         entries.push_back((key, table.clone()));
         while entries.len() > TABLE_MEMO {
@@ -113,6 +144,7 @@ impl ContactTable {
         y_max: f64,
         dy: f64,
         poisson: f64,
+        model: ContactModel,
     ) -> Result<Self, VehicleError> {
         let n = (2.0 * y_max / dy).round() as usize + 1;
         if !(3..=100_000).contains(&n) {
@@ -155,40 +187,63 @@ impl ContactTable {
             .filter_map(|r| r.as_ref().ok())
             .copied()
             .collect();
-        let n = rows.len();
         let elastic = Elastic::default();
+        // Entries row by row; the non-Hertzian ones in parallel (a patch solve per wheel
+        // and row), over the contiguous range around the centre where they solve.
+        let (rows, entries): (Vec<WheelsetContact>, Vec<Entries>) = match model {
+            ContactModel::Hertz => {
+                let e = rows
+                    .iter()
+                    .map(|row| hertz_entries(row, poisson, &elastic))
+                    .collect::<Result<Vec<_>, _>>()?;
+                (rows, e)
+            }
+            ContactModel::KikPiotrowski { reference_load } => {
+                let solved: Vec<_> = rows
+                    .par_iter()
+                    .map(|row| nonhertzian::entries(geom, row, reference_load, poisson, &elastic))
+                    .collect();
+                let c = rows
+                    .iter()
+                    .position(|r| r.y >= 0.0)
+                    .unwrap_or(rows.len() / 2);
+                if let Err(e) = &solved[c] {
+                    return Err(model_error(format!(
+                        "non-Hertzian contact table at the centred wheelset: {e}"
+                    )));
+                }
+                let lo = (0..=c)
+                    .rev()
+                    .take_while(|&i| solved[i].is_ok())
+                    .last()
+                    .unwrap_or(c);
+                let hi = (c..rows.len())
+                    .take_while(|&i| solved[i].is_ok())
+                    .last()
+                    .unwrap_or(c);
+                if rows[hi].y - rows[lo].y < MIN_TABLE_SPAN {
+                    return Err(model_error(format!(
+                        "non-Hertzian contact table: the patches solve only from y = {:.2} to \
+                         {:.2} mm",
+                        rows[lo].y * 1e3,
+                        rows[hi].y * 1e3
+                    )));
+                }
+                let e = solved[lo..=hi]
+                    .iter()
+                    .filter_map(|r| r.as_ref().ok())
+                    .copied()
+                    .collect();
+                (rows[lo..=hi].to_vec(), e)
+            }
+        };
+        let n = rows.len();
         let mut data: [[Vec<f64>; 2]; 2] =
             std::array::from_fn(|_| std::array::from_fn(|_| vec![0.0; n * FIELDS]));
-        for (i, row) in rows.iter().enumerate() {
+        for (i, e) in entries.iter().enumerate() {
             for (side, per_side) in data.iter_mut().enumerate() {
                 for (contact, values) in per_side.iter_mut().enumerate() {
-                    let point = if contact == 0 {
-                        Some(row.primary[side])
-                    } else {
-                        row.second[side]
-                    };
-                    let out = &mut values[i * FIELDS..(i + 1) * FIELDS];
-                    let Some(p) = point else {
-                        out[F_GAP] = f64::INFINITY;
-                        continue;
-                    };
-                    let shape = HertzShape::new(p.curvature_a, p.curvature_b, &elastic)
-                        .map_err(|e| model_error(format!("Hertz shape at y = {}: {e}", row.y)))?;
-                    let arm = p.track_y - row.y;
-                    out[F_H] = row.z + arm * row.roll;
-                    out[F_ARM] = arm;
-                    out[F_R] = p.rolling_radius;
-                    out[F_GAMMA] = p.contact_angle;
-                    out[F_A] = shape.a_coef;
-                    out[F_B] = shape.b_coef;
-                    out[F_C] = shape.approach_coef;
-                    out[F_WY] = p.wheel_y;
-                    out[F_GAP] = if contact == 0 { 0.0 } else { p.gap };
-                    let k = kalker_coefficients(shape.a_coef, shape.b_coef, poisson)
-                        .map_err(|e| model_error(format!("Kalker coefficients: {e}")))?;
-                    out[F_C11] = k.c11;
-                    out[F_C22] = k.c22;
-                    out[F_C23] = k.c23;
+                    values[i * FIELDS..(i + 1) * FIELDS].copy_from_slice(&e[side][contact]);
                 }
             }
         }
@@ -196,7 +251,7 @@ impl ContactTable {
             fade_in_second_contacts(&mut side[1], n, dy);
         }
         Ok(Self {
-            y0: ys[lo],
+            y0: rows[0].y,
             dy,
             n,
             data,
@@ -245,6 +300,49 @@ impl ContactTable {
         }
         Some(out)
     }
+}
+
+/// Table entries of one row: [side][contact] fields.
+pub(super) type Entries = [[[f64; FIELDS]; 2]; 2];
+
+/// The Hertz entries of a solved row: each rigid contact point with its Hertz shape.
+fn hertz_entries(
+    row: &WheelsetContact,
+    poisson: f64,
+    elastic: &Elastic,
+) -> Result<Entries, VehicleError> {
+    let mut e: Entries = [[[0.0; FIELDS]; 2]; 2];
+    for (side, per_side) in e.iter_mut().enumerate() {
+        for (contact, out) in per_side.iter_mut().enumerate() {
+            let point = if contact == 0 {
+                Some(row.primary[side])
+            } else {
+                row.second[side]
+            };
+            let Some(p) = point else {
+                out[F_GAP] = f64::INFINITY;
+                continue;
+            };
+            let shape = HertzShape::new(p.curvature_a, p.curvature_b, elastic)
+                .map_err(|e| model_error(format!("Hertz shape at y = {}: {e}", row.y)))?;
+            let arm = p.track_y - row.y;
+            out[F_H] = row.z + arm * row.roll;
+            out[F_ARM] = arm;
+            out[F_R] = p.rolling_radius;
+            out[F_GAMMA] = p.contact_angle;
+            out[F_A] = shape.a_coef;
+            out[F_B] = shape.b_coef;
+            out[F_C] = shape.approach_coef;
+            out[F_WY] = p.wheel_y;
+            out[F_GAP] = if contact == 0 { 0.0 } else { p.gap };
+            let k = kalker_coefficients(shape.a_coef, shape.b_coef, poisson)
+                .map_err(|e| model_error(format!("Kalker coefficients: {e}")))?;
+            out[F_C11] = k.c11;
+            out[F_C22] = k.c22;
+            out[F_C23] = k.c23;
+        }
+    }
+    Ok(e)
 }
 
 /// Lateral travel over which a second contact fades in from where the table first
