@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import numbers
 from collections.abc import Iterable
 from typing import Any, cast
@@ -33,6 +34,43 @@ def scalar(name: str, value: object) -> float:
         raise InvalidArgumentError(
             f"`{name}` must be a number, not {value!r}", argument=name
         ) from exc
+
+
+def nonnegative(
+    name: str, value: object, *, strict: bool = False, maximum: float = math.inf
+) -> float:
+    """Return ``value`` as a finite real number >= 0, or raise naming ``name``.
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the error.
+    value
+        A real number (not a bool).
+    strict
+        Refuse 0 as well (> 0).
+    maximum
+        Refuse this and above (< ``maximum``).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InvalidArgumentError
+        Naming ``name`` (and the value, when it is a number out of range).
+
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InvalidArgumentError(f"`{name}` must be a number, not {value!r}", argument=name)
+    x = float(value)
+    if not math.isfinite(x) or x < 0 or (strict and x == 0) or x >= maximum:
+        rule = "> 0" if strict else ">= 0"
+        if maximum < math.inf:
+            rule += f" and below {maximum:g}"
+        raise InvalidArgumentError(f"`{name}` = {x} must be finite, {rule}", argument=name, value=x)
+    return x
 
 
 def grid_size(name: str, n: object) -> int:

@@ -1,6 +1,6 @@
 """CSV tables whose header gives each column's unit (private to the file readers).
 
-One format for every CSV that :mod:`railwear.line`, :mod:`railwear.measured` and
+One format for every CSV that :mod:`railwear.line_files`, :mod:`railwear.measured` and
 :mod:`railwear.irregularity_records` read:
 
 - comma-separated; lines that are empty or start with ``#`` are skipped (comments);

@@ -238,7 +238,7 @@ class Cycle:
     line
         The line: None or ``"paper"`` for the paper's Table 1 (:meth:`Line.paper`), or a
         line file, TOML or CSV, or a measured geometry record (:meth:`Line.read`; the
-        format in :mod:`railwear.line`).
+        format in :mod:`railwear.line_files`).
     cars
         Cars to wear: preset names (``"motor"``, ``"unpowered"``) or car file paths
         (``.toml``, :meth:`railwear.vehicle.Car.from_file`); each is the car's key in the

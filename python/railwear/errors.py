@@ -79,7 +79,7 @@ class SpecError(InvalidArgumentError):
 class InputFileError(InvalidArgumentError):
     """A data file (a line, a measured geometry or irregularity record) cannot be used.
 
-    Raised by the readers of :mod:`railwear.line`, :mod:`railwear.measured` and
+    Raised by the readers of :mod:`railwear.line_files`, :mod:`railwear.measured` and
     :mod:`railwear.irregularity_records`. The message starts with where the problem is:
     the file, then the row (CSV: the 1-based line of the file, the header being row 1)
     and the column or key, e.g.
