@@ -6,9 +6,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from railwear import calibrate, config, cycle, profiles, results, wear
+from railwear import calibrate, config, cycle, profiles, results, wear, wear_measurements
 from railwear.__main__ import main
 from railwear.errors import InvalidArgumentError, ProfileError
+from railwear.wear_measurements import Measurement
 
 # Both cars, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m.
 TWO_CARS = config.Cycle(total_distance=2 * 1500e3, numerics=config.Numerics(case_length=200.0))
@@ -69,7 +70,7 @@ def test_a_known_factor_is_recovered_from_depths_with_its_uncertainty(run, tmp_p
             lines.append(f"{km / 1e3:.0f},{noisy * 1e3:.6f},{0.02 * 0.4 * d * 1e3:.6f},{car}")
     csv = tmp_path / "depths.csv"
     csv.write_text("\n".join(lines) + "\n")
-    measured = calibrate.read_measurements(csv)
+    measured = wear_measurements.read_measurements(csv)
     assert [m.kind for m in measured] == ["depth"] * 4
     cal = calibrate.fit(sim, measured)
     # 2 % noise on four points: the factor within three standard errors of 0.4, and the
@@ -96,14 +97,14 @@ def test_a_fleet_rate_is_compared_with_the_mean_of_the_cars(run):
     r, _ = run
     sim = calibrate.Simulated.from_result(r)
     rates = [float(_max_depth(r, c)[-1] / r.mileage[c][-1]) for c in r.config.cars]
-    fleet = calibrate.Measurement(kind="rate", value=0.25 * np.mean(rates), uncertainty=None)
+    fleet = Measurement(kind="rate", value=0.25 * np.mean(rates), uncertainty=None)
     cal = calibrate.fit(sim, [fleet])
     assert cal.wear_scale == pytest.approx(0.25, rel=1e-12)
     assert np.isnan(cal.uncertainty) and cal.holdout is None
     assert any("unknown" in n for n in cal.notes) and any(
         "two observations" in n for n in cal.notes
     )
-    field = calibrate.fit(sim, calibrate.CHINESE_EMU_FIELD)
+    field = calibrate.fit(sim, wear_measurements.CHINESE_EMU_FIELD)
     assert field.uncertainty / field.wear_scale == pytest.approx(0.0025 / 0.0325, rel=1e-9)
     assert "Hou" in field.fitted_to
 
@@ -130,7 +131,7 @@ def test_worn_profiles_give_the_factor(run, tmp_path):
         lines.append(f"{km / 1e3:.0f},{name},unpowered")
     manifest = tmp_path / "profiles.csv"
     manifest.write_text("\n".join(lines) + "\n")
-    measured = calibrate.read_measurements(manifest)
+    measured = wear_measurements.read_measurements(manifest)
     cal = calibrate.fit(sim, measured)
     # Radial against normal removal on the 1:40 to 1:15 tread (1 - cos of the slope, 0.2 %)
     # and the profiles' resampling: within 1 %.
@@ -170,9 +171,9 @@ def test_regions_are_fitted_only_where_the_data_separate_them():
     obs = []
     for car in mix:
         for m in km[1:]:
-            reg = synthetic.rows(calibrate.Measurement(kind="depth", mileage=m, car=car))[2][0]
+            reg = synthetic.rows(Measurement(kind="depth", mileage=m, car=car))[2][0]
             value = float(np.nansum(truth * reg))
-            obs.append(calibrate.Measurement(kind="depth", value=value, mileage=m, car=car))
+            obs.append(Measurement(kind="depth", value=value, mileage=m, car=car))
     cal = calibrate.fit(synthetic, obs, per_region=True)
     np.testing.assert_allclose(cal.region_scale[0], truth, rtol=1e-9)
     # One car: its regions grow in proportion with the mileage, nothing separates them.
@@ -194,14 +195,14 @@ def test_bad_measurement_files_are_named(tmp_path, run):
         path = tmp_path / f"bad{i}.csv"
         path.write_text(text)
         with pytest.raises(InvalidArgumentError, match=message):
-            calibrate.read_measurements(path)
+            wear_measurements.read_measurements(path)
     (tmp_path / "p.csv").write_text("mileage_km,profile\n1500,missing.whl\n")
     with pytest.raises(ProfileError, match="line 2.*missing.whl"):
-        calibrate.read_measurements(tmp_path / "p.csv")
+        wear_measurements.read_measurements(tmp_path / "p.csv")
     with pytest.raises(InvalidArgumentError, match="cannot read"):
-        calibrate.read_measurements(tmp_path / "nothing.csv")
+        wear_measurements.read_measurements(tmp_path / "nothing.csv")
     sim = calibrate.Simulated.from_result(r)
-    far = calibrate.Measurement(kind="depth", value=1e-4, mileage=1e8, car="motor")
+    far = Measurement(kind="depth", value=1e-4, mileage=1e8, car="motor")
     with pytest.raises(InvalidArgumentError, match="beyond the run"):
         calibrate.fit(sim, [far])
     with pytest.raises(InvalidArgumentError, match="no measurements"):

@@ -454,13 +454,13 @@ def _cycle(args: argparse.Namespace) -> int:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
-    from railwear import calibrate
+    from railwear import calibrate, wear_measurements
 
     try:
         if args.measured == "field":
-            measured = calibrate.CHINESE_EMU_FIELD
+            measured = wear_measurements.CHINESE_EMU_FIELD
         else:
-            measured = calibrate.read_measurements(args.measured)
+            measured = wear_measurements.read_measurements(args.measured)
         sim = calibrate.Simulated.from_file(args.results)
         cal = calibrate.fit(sim, measured, per_region=args.per_region, holdout=args.holdout)
     except RailwearError as exc:

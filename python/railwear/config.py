@@ -50,7 +50,7 @@ __all__ = [
 ]
 
 #: The default cycle's wear scale (:attr:`WearModel.scale`): FITTED to
-#: :data:`railwear.calibrate.CHINESE_EMU_FIELD` (the mean tread wear rate of the cycle's
+#: :data:`railwear.wear_measurements.CHINESE_EMU_FIELD` (the mean tread wear rate of the cycle's
 #: two cars over 210,000 km equal to the field's 0.0325 mm per 10,000 km), not a check of
 #: anything. Found by running the default cycle and fitting again until the run reproduces
 #: the rate (the profile's evolution makes the depth grow less than in proportion to the
