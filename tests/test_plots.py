@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_hex
 
-from railwear import config, cycle, plots
+from railwear import config, cycle, cycle_plots, plots
 
 # Both cars (the motor car brings the gear indices), two short steps.
 TWO_CARS = config.Cycle(total_distance=2 * 1500e3, numerics=config.Numerics(case_length=200.0))
@@ -21,7 +21,7 @@ def figures(tmp_path_factory):
     with ThreadPoolExecutor(2) as pool:
         r = cycle.run_cycle(TWO_CARS, None, executor=pool, progress=False)
     kept = {}
-    save = plots._save
+    save = plots.save
 
     def keep(fig, path):
         kept[path.name] = fig
@@ -29,11 +29,11 @@ def figures(tmp_path_factory):
         fig.canvas.draw()
         return path
 
-    plots._save = keep
+    plots.save = keep
     try:
-        plots.cycle_figures(r, out)
+        cycle_plots.cycle_figures(r, out)
     finally:
-        plots._save = save
+        plots.save = save
     return kept
 
 

@@ -744,8 +744,11 @@ def test_the_readme_example_is_a_valid_spec():
 
 
 def test_the_sensitivity_analysis_and_the_figures_do_not_import_the_sweep():
-    # plots -> analysis and sweep -> (analysis, plots): no import cycle between them.
-    code = "import sys, railwear.plots, railwear.analysis; print('railwear.sweep' in sys.modules)"
+    # sweep_plots -> analysis and sweep -> (analysis, sweep_plots): no import cycle.
+    code = (
+        "import sys, railwear.sweep_plots, railwear.analysis; "
+        "print('railwear.sweep' in sys.modules)"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
     assert sweep.sensitivities is analysis.sensitivities and sweep.CARS == analysis.CARS

@@ -21,7 +21,18 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from railwear import _cli, contact, gear, geometry, irregularities, plots, profiles, track, vehicle
+from railwear import (
+    _cli,
+    contact,
+    cycle_plots,
+    gear,
+    geometry,
+    irregularities,
+    plots,
+    profiles,
+    track,
+    vehicle,
+)
 from railwear.errors import RailwearError
 from railwear.materials import DRY_FRICTION, STEEL_POISSON, STEEL_SHEAR_MODULUS
 
@@ -444,7 +455,7 @@ def _cycle(args: argparse.Namespace) -> int:
                 "\nrailwear: interrupted before the first step ended; nothing kept", file=sys.stderr
             )
         return 130
-    for png in plots.cycle_figures(r, out, bounds):
+    for png in cycle_plots.cycle_figures(r, out, bounds):
         print(f"wrote {png}")
     summary = results.summary_markdown(r, bounds)
     (out / "summary.md").write_text(summary)

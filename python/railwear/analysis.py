@@ -4,7 +4,7 @@ The statistics behind ``railwear sweep``'s ranking, table and figures: per car a
 parameter, the Spearman rank correlation, the correlation ratio, standardised regression
 coefficients and the elasticity of the largest wear depth (:func:`sensitivities`), and
 their ranking (:func:`ranking`). Apart from the sweep's execution (:mod:`railwear.sweep`)
-and its figures (:mod:`railwear.plots`), which both use it.
+and its figures (:mod:`railwear.sweep_plots`), which both use it.
 """
 
 from __future__ import annotations

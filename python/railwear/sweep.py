@@ -44,7 +44,7 @@ parts it puts together are modules of their own: :mod:`railwear.sweep_spec` (the
 its runs), :mod:`railwear.sweep_backends` (where the runs execute: serially, on Dask),
 :mod:`railwear.sweep_store` (the records of the runs, the result and their files),
 :mod:`railwear.sweep_report` (``summary.md``), :mod:`railwear.analysis` (the sensitivities)
-and :func:`railwear.plots.sweep_figures` (the figures).
+and :func:`railwear.sweep_plots.sweep_figures` (the figures).
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from railwear import _cli, plots
+from railwear import _cli, sweep_plots
 from railwear.analysis import CARS, Sensitivity, ranking, sensitivities, value_text
 from railwear.errors import InvalidArgumentError, RailwearError, SpecError
 from railwear.progress import ProgressBar
@@ -253,7 +253,7 @@ def run_sweep(
         with contextlib.suppress(Exception):
             _atomic_text(folder / "summary.md", summary_markdown(result, figures=()))
         raise
-    figs = plots.sweep_figures(result) if figures else []
+    figs = sweep_plots.sweep_figures(result) if figures else []
     _atomic_text(folder / "summary.md", summary_markdown(result, figures=figs))
     return result
 
