@@ -142,3 +142,79 @@ def arrays(**named: npt.ArrayLike) -> tuple[tuple[int, ...], list[FloatArray]]:
 def shaped(shape: tuple[int, ...], arr: FloatArray) -> FloatArray | float:
     """Return a flat result in the broadcast ``shape`` (a float for scalar input)."""
     return float(arr[0]) if shape == () else arr.reshape(shape)
+
+
+def number(
+    name: str,
+    value: object,
+    *,
+    minimum: float | None = None,
+    strict: bool = False,
+    maximum: float | None = None,
+    allow_inf: bool = False,
+) -> float:
+    """Return ``value`` as a float checked against a range, or raise naming ``name``.
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the error.
+    value
+        A real number.
+    minimum, strict
+        Refuse below ``minimum`` (and ``minimum`` itself with ``strict``); None: no bound.
+    maximum
+        Refuse above; None: no bound.
+    allow_inf
+        Accept an infinite value (NaN never).
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    InvalidArgumentError
+        Naming ``name`` and the value.
+
+    """
+    x = scalar(name, value)
+    if math.isnan(x) or (math.isinf(x) and not allow_inf):
+        raise InvalidArgumentError(f"`{name}` must be finite, not {x}", argument=name, value=x)
+    if minimum is not None and (x < minimum or (strict and x == minimum)):
+        rel = ">" if strict else ">="
+        raise InvalidArgumentError(
+            f"`{name}` = {x} must be {rel} {minimum}", argument=name, value=x
+        )
+    if maximum is not None and x > maximum:
+        raise InvalidArgumentError(f"`{name}` = {x} must be <= {maximum}", argument=name, value=x)
+    return x
+
+
+def check_entries(name: str, arr: FloatArray, ok: npt.NDArray[np.bool_], rule: str) -> None:
+    """Raise InvalidArgumentError at the first entry of ``arr`` where ``ok`` is False.
+
+    Parameters
+    ----------
+    name
+        The argument's name, for the error.
+    arr
+        The values (flat).
+    ok
+        Which entries pass, same shape.
+    rule
+        What the entries must be, for the message (``"> 0"``).
+
+    Raises
+    ------
+    InvalidArgumentError
+        Naming ``name``, the index and the value of the first entry that fails.
+
+    """
+    bad = np.flatnonzero(~ok)
+    if bad.size:
+        i = int(bad[0])
+        v = float(arr[i])
+        raise InvalidArgumentError(
+            f"`{name}` must be {rule}, got {v} at index {i}", argument=name, index=i, value=v
+        )

@@ -43,9 +43,9 @@ import numpy as np
 import numpy.typing as npt
 from scipy.integrate import quad
 
-from railwear._args import finite_array, scalar, shaped
+from railwear._args import check_entries, finite_array, number, scalar, shaped
 from railwear.errors import InvalidArgumentError
-from railwear.track import RAIL_SPACING, _check_entries, _number
+from railwear.track import RAIL_SPACING
 
 __all__ = [
     "COMPONENTS",
@@ -245,7 +245,7 @@ class IrregularitySpectrum:
         comp = self._component(component)
         w = finite_array("wavenumber", wavenumber)
         flat = w.ravel()
-        _check_entries("wavenumber", flat, flat > 0.0, "> 0 rad/m")
+        check_entries("wavenumber", flat, flat > 0.0, "> 0 rad/m")
         return shaped(w.shape, np.ascontiguousarray(comp(flat), dtype=np.float64))
 
     def variance(
@@ -434,7 +434,7 @@ class Irregularities:
                 )
             set_(self, name, arr)
         if self.period is not None:
-            p = _number("period", self.period, minimum=0.0, strict=True)
+            p = number("period", self.period, minimum=0.0, strict=True)
             set_(self, "period", p)
             if s.ndim != 1 or s.size < 2 or not np.all(np.diff(s) > 0) or s[-1] - s[0] >= p:
                 raise InvalidArgumentError(
@@ -491,7 +491,7 @@ class Irregularities:
         Irregularities
 
         """
-        f = _number("factor", factor, minimum=0.0)
+        f = number("factor", factor, minimum=0.0)
         vertical, alignment, cross_level, gauge = (getattr(self, c) * f for c in COMPONENTS)
         return Irregularities(self.s, vertical, alignment, cross_level, gauge, period=self.period)
 
@@ -523,7 +523,7 @@ class Irregularities:
         q = finite_array("s_query", s_query)
         if self.period is None:
             flat = q.ravel()
-            _check_entries(
+            check_entries(
                 "s_query", flat, (flat >= s[0]) & (flat <= s[-1]), f"within [{s[0]}, {s[-1]}] m"
             )
         vals = [np.interp(q, s, getattr(self, c), period=self.period) for c in COMPONENTS]
@@ -532,8 +532,8 @@ class Irregularities:
 
 def _grid(length: object, dx: object) -> int:
     """Validate a grid length and step; return the number of points ``floor(L/dx) + 1``."""
-    step = _number("dx", dx, minimum=0.0, strict=True)
-    ell = _number("length", length, minimum=0.0, strict=True)
+    step = number("dx", dx, minimum=0.0, strict=True)
+    ell = number("length", length, minimum=0.0, strict=True)
     if ell < step:
         raise InvalidArgumentError(
             f"`length` = {ell} m is shorter than the grid step `dx` = {step} m",

@@ -34,14 +34,13 @@ import numpy as np
 import numpy.typing as npt
 
 from railwear import _tables
-from railwear._args import finite_array
+from railwear._args import check_entries, finite_array
 from railwear._track_records import _GEOMETRY_COLUMNS, _IRREGULARITY_COLUMNS, _increasing
 from railwear.errors import InvalidArgumentError
 from railwear.track import (
     RAIL_SPACING,
     TrackSample,
-    _check_entries,
-    _linear_sample,
+    linear_sample,
 )
 
 __all__ = [
@@ -129,7 +128,7 @@ class MeasuredCase:
                 argument="kappa",
             )
         ok = np.abs(phi) < 0.5 * math.pi
-        _check_entries("phi", phi, ok, "below pi/2 in magnitude (a rail below the other)")
+        check_entries("phi", phi, ok, "below pi/2 in magnitude (a rail below the other)")
         step = float(self.step)
         if not (math.isfinite(step) and step > 0):
             raise InvalidArgumentError("`step` must be > 0", argument="step", value=step)
@@ -216,7 +215,7 @@ class MeasuredCase:
                 argument="distance",
             )
         ok = np.abs(h_raw) < RAIL_SPACING
-        _check_entries("cant", h_raw, ok, f"below the rail spacing {RAIL_SPACING} m")
+        check_entries("cant", h_raw, ok, f"below the rail spacing {RAIL_SPACING} m")
         k = max(1, math.ceil(step / float(np.median(np.diff(d))) - 1e-9))
         n = int(math.floor(span / step * (1.0 + 1e-12))) + 1
         fine = np.arange((n - 1) * k + 1) * (step / k)
@@ -296,7 +295,7 @@ class MeasuredCase:
         t = sc - i * ds
         dk = (kap[i + 1] - kap[i]) / ds
         dp = (ph[i + 1] - ph[i]) / ds
-        return _linear_sample(sq, sc, t, kap[i], dk, ph[i], dp, self._psi[i])
+        return linear_sample(sq, sc, t, kap[i], dk, ph[i], dp, self._psi[i])
 
     def data(self) -> dict[str, object]:
         """Return the case as plain data (for a worker); :meth:`from_data` rebuilds it."""

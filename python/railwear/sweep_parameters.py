@@ -86,11 +86,23 @@ def _car_parameter_names() -> tuple[str, ...]:
     return tuple(dict.fromkeys(n for names in _preset_parameters().values() for n in names))
 
 
-def _cars_with(name: str, cars: Sequence[str]) -> tuple[str, ...]:
+def cars_with_parameter(name: str, cars: Sequence[str]) -> tuple[str, ...]:
     """Return the cars among ``cars`` that have the parameter ``name``.
 
     Built-in cars are looked up in their files; cars from other files are assumed to
     have it (their run checks).
+
+    Parameters
+    ----------
+    name
+        A car parameter's name.
+    cars
+        The cars' labels, or car files' paths.
+
+    Returns
+    -------
+    tuple of str
+
     """
     table = _preset_parameters()
     return tuple(c for c in cars if c not in table or name in table[c])
@@ -130,7 +142,7 @@ class Parameter:
         if self.car == "car":
             # Every car of the run whose file has the parameter (a motor car's drive
             # parameters do not apply to an unpowered car).
-            return _cars_with(self.name, run_cars)
+            return cars_with_parameter(self.name, run_cars)
         return (self.car,) if self.car else ()
 
 
@@ -287,11 +299,37 @@ def run_id(ident: Mapping[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def _fail(path: str, message: str) -> SpecError:
+def spec_error(path: str, message: str) -> SpecError:
+    """Return the SpecError of the spec's field ``path``: ``"path: message"``.
+
+    Parameters
+    ----------
+    path
+        The spec's field.
+    message
+        What is wrong with it.
+
+    Returns
+    -------
+    SpecError
+
+    """
     return SpecError(f"{path}: {message}", field=path)
 
 
-def _is_float_hint(hint: object) -> bool:
+def is_float_hint(hint: object) -> bool:
+    """Return whether a field's type ``hint`` is float (or float or None).
+
+    Parameters
+    ----------
+    hint
+        The field's annotation.
+
+    Returns
+    -------
+    bool
+
+    """
     if hint is float:
         return True
     args = typing.get_args(hint)
@@ -302,7 +340,19 @@ def _is_union(hint: object) -> bool:
     return isinstance(hint, types.UnionType) or typing.get_origin(hint) is typing.Union
 
 
-def _text(value: object) -> str:
+def message_text(value: object) -> str:
+    """Return a value as the spec's messages print it (``0.3``, ``a+b``, ``none``).
+
+    Parameters
+    ----------
+    value
+        A parameter's value.
+
+    Returns
+    -------
+    str
+
+    """
     if isinstance(value, float):
         return f"{value:g}"
     if isinstance(value, tuple):
@@ -310,37 +360,64 @@ def _text(value: object) -> str:
     return "none" if value is None else str(value)
 
 
-def _type_name(value: object) -> str:
+def type_name(value: object) -> str:
+    """Return a TOML value with its type, for a message: ``'x'`` or ``3 (int)``.
+
+    Parameters
+    ----------
+    value
+        The TOML value.
+
+    Returns
+    -------
+    str
+
+    """
     return f"{value!r}" if isinstance(value, str) else f"{value!r} ({type(value).__name__})"
 
 
-def _convert(path: str, hint: object, value: object) -> object:
-    """Return a TOML value as the type ``hint``, or raise SpecError naming ``path``."""
+def convert_value(path: str, hint: object, value: object) -> object:
+    """Return a TOML value as the type ``hint``, or raise SpecError naming ``path``.
+
+    Parameters
+    ----------
+    path
+        The spec's field, for the error.
+    hint
+        The field's type (a Cycle field's annotation).
+    value
+        The TOML value.
+
+    Returns
+    -------
+    object
+
+    """
     if _is_union(hint):
         args = typing.get_args(hint)
         if type(None) in args and isinstance(value, str) and value.lower() == "none":
             return None
         others = [a for a in args if a is not type(None)]
         if len(others) == 1:
-            return _convert(path, others[0], value)
+            return convert_value(path, others[0], value)
         return value
     if hint is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
-            return _raise(path, f"must be a number, not {_type_name(value)}")
+            return _raise(path, f"must be a number, not {type_name(value)}")
         if not math.isfinite(value):
             return _raise(path, f"must be a finite number, not {value!r}")
         return float(value)
     if hint is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            return _raise(path, f"must be an integer, not {_type_name(value)}")
+            return _raise(path, f"must be an integer, not {type_name(value)}")
         return value
     if hint is bool:
         if not isinstance(value, bool):
-            return _raise(path, f"must be true or false, not {_type_name(value)}")
+            return _raise(path, f"must be true or false, not {type_name(value)}")
         return value
     if hint is str:
         if not isinstance(value, str):
-            return _raise(path, f"must be a string, not {_type_name(value)}")
+            return _raise(path, f"must be a string, not {type_name(value)}")
         return value
     origin = typing.get_origin(hint)
     if origin is tuple:
@@ -349,58 +426,121 @@ def _convert(path: str, hint: object, value: object) -> object:
         if isinstance(value, str):
             value = [value]
         if not isinstance(value, list):
-            return _raise(path, f"must be a list, not {_type_name(value)}")
-        return tuple(_convert(f"{path}[{i}]", item, v) for i, v in enumerate(value))
+            return _raise(path, f"must be a list, not {type_name(value)}")
+        return tuple(convert_value(f"{path}[{i}]", item, v) for i, v in enumerate(value))
     return value
 
 
 def _raise(path: str, message: str) -> typing.NoReturn:
-    raise _fail(path, message)
+    raise spec_error(path, message)
 
 
-def _did_you_mean(name: str, choices: Sequence[str], prefix: str = "") -> str:
+def did_you_mean(name: str, choices: Sequence[str], prefix: str = "") -> str:
+    """Return `` (did you mean X?)`` for the closest of ``choices`` to ``name``, or "".
+
+    Parameters
+    ----------
+    name
+        The name written.
+    choices
+        The known names.
+    prefix
+        Put before the suggestion (``"motor."``).
+
+    Returns
+    -------
+    str
+
+    """
     close = difflib.get_close_matches(name, choices, n=1)
     return f" (did you mean {prefix}{close[0]}?)" if close else ""
 
 
-def _check_table(path: str, value: object) -> Mapping[str, Any]:
+def check_table(path: str, value: object) -> Mapping[str, Any]:
+    """Return ``value`` if it is a TOML table, else raise SpecError naming ``path``.
+
+    Parameters
+    ----------
+    path
+        The spec's field.
+    value
+        The TOML value.
+
+    Returns
+    -------
+    Mapping
+
+    """
     if not isinstance(value, Mapping):
-        raise _fail(path, f"must be a table, not {_type_name(value)}")
+        raise spec_error(path, f"must be a table, not {type_name(value)}")
     return value
 
 
-def _check_car_value(path: str, name: str, value: float, car: str = "car") -> None:
+def check_car_value(path: str, name: str, value: float, car: str = "car") -> None:
     """Check ``value`` of the car parameter ``name`` in the built-in car ``car``.
 
     For ``"car"``, in every built-in car that has it.
+
+    Parameters
+    ----------
+    path
+        The spec's field, for the error.
+    name
+        The car parameter.
+    value
+        Its value, SI units.
+    car
+        ``"motor"``, ``"unpowered"`` or ``"car"`` (every built-in car).
+
+    Raises
+    ------
+    SpecError
+        Naming ``path``: the value is out of the parameter's range.
+
     """
-    cars = _cars_with(name, vehicle.PRESETS) if car == "car" else (car,)
+    cars = cars_with_parameter(name, vehicle.PRESETS) if car == "car" else (car,)
     try:
         for c in cars:
             if c in vehicle.PRESETS:
                 vehicle.Car.preset(c, {name: value})
     except InvalidArgumentError as exc:
-        raise _fail(path, str(exc)) from exc
+        raise spec_error(path, str(exc)) from exc
 
 
-def _profile_value(path: str, value: str, kind: str, base_dir: Path) -> tuple[str, Profile]:
+def profile_value(path: str, value: str, kind: str, base_dir: Path) -> tuple[str, Profile]:
     """Return a profile field's value for the cycle, and the profile; or raise SpecError.
 
     A file (a profile suffix or a folder in the value, as for
     :func:`railwear.profiles.resolve`) relative to the spec becomes an absolute path.
+
+    Parameters
+    ----------
+    path
+        The spec's field.
+    value
+        A built-in profile's name or a file.
+    kind
+        ``"wheel"`` or ``"rail"``.
+    base_dir
+        The spec's folder.
+
+    Returns
+    -------
+    tuple of (str, Profile)
+
     """
     text = value
     if profiles.names_a_file(value):
         file = Path(value)
         text = str(file if file.is_absolute() else (base_dir / file).resolve())
         if not Path(text).is_file():
-            raise _fail(path, f"no profile file {text}")
+            raise spec_error(path, f"no profile file {text}")
     try:
         prof = _resolve_profile(text)
     except ProfileError as exc:
-        raise _fail(path, str(exc)) from exc
+        raise spec_error(path, str(exc)) from exc
     if prof.kind != kind:
-        raise _fail(path, f"{value!r} is a {prof.kind} profile, not a {kind}")
+        raise spec_error(path, f"{value!r} is a {prof.kind} profile, not a {kind}")
     return text, prof
 
 
@@ -409,39 +549,59 @@ def _resolve_profile(text: str) -> Profile:
     return profiles.resolve(text)
 
 
-def _parse_distribution(path: str, value: object) -> Distribution:
+def parse_distribution(path: str, value: object) -> Distribution:
+    """Return the distribution a ``[monte_carlo]`` table gives, or raise SpecError.
+
+    Parameters
+    ----------
+    path
+        The spec's field.
+    value
+        Its TOML value (``{dist = "normal", mean = ..., std = ...}``).
+
+    Returns
+    -------
+    Distribution
+
+    """
     if not isinstance(value, Mapping):
-        raise _fail(
+        raise spec_error(
             path,
             f'must be a distribution such as {{dist = "normal", mean = ..., std = ...}}, not '
-            f"{_type_name(value)}",
+            f"{type_name(value)}",
         )
     if "dist" not in value:
-        raise _fail(f"{path}.dist", f"missing ({', '.join(DISTRIBUTIONS)})")
-    dist = _convert(f"{path}.dist", str, value["dist"])
+        raise spec_error(f"{path}.dist", f"missing ({', '.join(DISTRIBUTIONS)})")
+    dist = convert_value(f"{path}.dist", str, value["dist"])
     if dist not in DISTRIBUTIONS:
-        raise _fail(f"{path}.dist", f"unknown distribution {dist!r} ({', '.join(DISTRIBUTIONS)})")
+        raise spec_error(
+            f"{path}.dist", f"unknown distribution {dist!r} ({', '.join(DISTRIBUTIONS)})"
+        )
     keys = DISTRIBUTIONS[dist]
     params: dict[str, float] = {}
     for k, v in value.items():
         if k == "dist":
             continue
         if k not in keys:
-            raise _fail(f"{path}.{k}", f"unknown key for a {dist} distribution ({', '.join(keys)})")
-        params[k] = float(cast(float, _convert(f"{path}.{k}", float, v)))
+            raise spec_error(
+                f"{path}.{k}", f"unknown key for a {dist} distribution ({', '.join(keys)})"
+            )
+        params[k] = float(cast(float, convert_value(f"{path}.{k}", float, v)))
     required = ("mean", "std") if dist == "truncnormal" else keys
     for k in required:
         if k not in params:
-            raise _fail(
+            raise spec_error(
                 f"{path}.{k}", f"missing (a {dist} distribution needs {' and '.join(required)})"
             )
     for k in ("std", "sigma", "median"):
         if k in params and not params[k] > 0:
-            raise _fail(f"{path}.{k}", f"must be > 0, got {params[k]:g}")
+            raise spec_error(f"{path}.{k}", f"must be > 0, got {params[k]:g}")
     if dist == "truncnormal" and "low" not in params and "high" not in params:
-        raise _fail(path, "a truncnormal distribution needs low, high or both")
+        raise spec_error(path, "a truncnormal distribution needs low, high or both")
     if "low" in params and "high" in params and not params["high"] > params["low"]:
-        raise _fail(f"{path}.high", f"must be > low ({params['low']:g}), got {params['high']:g}")
+        raise spec_error(
+            f"{path}.high", f"must be > low ({params['low']:g}), got {params['high']:g}"
+        )
     d = Distribution(dist, params)
     if dist == "truncnormal":
         from scipy.special import ndtr
@@ -449,18 +609,35 @@ def _parse_distribution(path: str, value: object) -> Distribution:
         lo = (params.get("low", -math.inf) - params["mean"]) / params["std"]
         hi = (params.get("high", math.inf) - params["mean"]) / params["std"]
         if min(ndtr(hi) - ndtr(lo), ndtr(-lo) - ndtr(-hi)) < 1e-9:
-            raise _fail(path, "the interval low..high holds almost none of the normal distribution")
+            raise spec_error(
+                path, "the interval low..high holds almost none of the normal distribution"
+            )
     return d
 
 
-def _classify(path: str, parts: Sequence[str], where: str) -> Parameter:
-    """Return the parameter a (dotted) key names, or raise SpecError naming ``path``."""
+def classify_key(path: str, parts: Sequence[str], where: str) -> Parameter:
+    """Return the parameter a (dotted) key names, or raise SpecError naming ``path``.
+
+    Parameters
+    ----------
+    path
+        The spec's field, for the error.
+    parts
+        The key split at its dots (``["motor", "yaw_damper_c1"]``, ``["wear", "scale"]``).
+    where
+        The table the key is in, for the error.
+
+    Returns
+    -------
+    Parameter
+
+    """
     if len(parts) == 2 and parts[0] in CAR_PREFIXES:
         car, name = parts
         names = _car_parameter_names()
         if name not in names:
-            hint = _did_you_mean(name, names, f"{car}.")
-            raise _fail(
+            hint = did_you_mean(name, names, f"{car}.")
+            raise spec_error(
                 path,
                 f"unknown parameter{hint}; the car parameters are listed by "
                 "railwear.vehicle.Car.preset(name).parameter_table()",
@@ -469,30 +646,30 @@ def _classify(path: str, parts: Sequence[str], where: str) -> Parameter:
     if len(parts) == 1:
         name = parts[0]
         if name == "car_parameters":
-            raise _fail(path, "set car parameters as motor.NAME, unpowered.NAME or car.NAME")
+            raise spec_error(path, "set car parameters as motor.NAME, unpowered.NAME or car.NAME")
         if name in _car_parameter_names():
-            raise _fail(
+            raise spec_error(
                 path,
                 f"unknown parameter: {name} is a car parameter, write motor.{name}, "
                 f"unpowered.{name} or car.{name} (both cars)",
             )
         if name in FLAT_FIELDS:
-            raise _fail(path, f"unknown parameter: {name} is now {FLAT_FIELDS[name]}")
+            raise spec_error(path, f"unknown parameter: {name} is now {FLAT_FIELDS[name]}")
     dotted = ".".join(parts)
     if dotted in _FIELDS:
         return Parameter(dotted, "field", dotted)
     if parts[0] in GROUPS:
-        hint = _did_you_mean(dotted, _FIELDS)
-        raise _fail(path, f"unknown field{hint}; {parts[0]} has {_part_fields(parts[0])}")
+        hint = did_you_mean(dotted, _FIELDS)
+        raise spec_error(path, f"unknown field{hint}; {parts[0]} has {_part_fields(parts[0])}")
     if len(parts) == 1:
-        hint = _did_you_mean(dotted, _FIELDS)
-        raise _fail(
+        hint = did_you_mean(dotted, _FIELDS)
+        raise spec_error(
             path,
             f"unknown parameter{hint}; {where} takes the Cycle's fields (track., wear. and "
             "numerics. for its parts) and car parameters as motor.NAME, unpowered.NAME or "
             "car.NAME",
         )
-    raise _fail(
+    raise spec_error(
         path, "unknown parameter; car parameters are written motor.NAME, unpowered.NAME or car.NAME"
     )
 
@@ -501,10 +678,25 @@ def _part_fields(part: str) -> str:
     return ", ".join(k.split(".", 1)[1] for k in _FIELDS if k.startswith(part + "."))
 
 
-def _flatten(
+def flatten_table(
     table: Mapping[str, Any], prefix: str, leaf: Callable[[Mapping[str, Any]], bool]
 ) -> Iterator[tuple[str, list[str], Any]]:
-    """Yield ``(path, parts, value)`` for the entries of a table, car tables opened."""
+    """Yield ``(path, parts, value)`` for the entries of a table, car tables opened.
+
+    Parameters
+    ----------
+    table
+        A table of the spec (``[vary]``, ``[base]``, ``[monte_carlo]``).
+    prefix
+        Its name, the start of each path.
+    leaf
+        Whether a table value is a value itself (a distribution), not a table to open.
+
+    Yields
+    ------
+    tuple of (str, list of str, object)
+
+    """
     for key, value in table.items():
         parts = key.split(".")
         # A car's table or a part's ([vary.wear] or wear = {...}); a part's field given as
@@ -512,18 +704,45 @@ def _flatten(
         opens = parts[0] in CAR_PREFIXES or (parts[0] in GROUPS and len(parts) == 1)
         if isinstance(value, Mapping) and not leaf(value) and opens:
             if len(parts) != 1:
-                raise _fail(f"{prefix}.{key}", "unknown parameter")
+                raise spec_error(f"{prefix}.{key}", "unknown parameter")
             for sub, v in value.items():
                 yield f"{prefix}.{key}.{sub}", [key, *sub.split(".")], v
         else:
             yield f"{prefix}.{key}", parts, value
 
 
-def _values_text(values: Mapping[str, object]) -> str:
-    return ", ".join(f"{k} = {_text(v)}" for k, v in values.items()) or "the base"
+def values_text(values: Mapping[str, object]) -> str:
+    """Return a run's values as its messages print them (``speed = 83.3, ...``).
+
+    Parameters
+    ----------
+    values
+        Parameter key -> value.
+
+    Returns
+    -------
+    str
+        ``"the base"`` for none.
+
+    """
+    return ", ".join(f"{k} = {message_text(v)}" for k, v in values.items()) or "the base"
 
 
-def _overlaps(p: Parameter, q: Parameter, cars: Sequence[str]) -> bool:
+def parameters_overlap(p: Parameter, q: Parameter, cars: Sequence[str]) -> bool:
+    """Return whether ``p`` and ``q`` set the same thing for some car of ``cars``.
+
+    Parameters
+    ----------
+    p, q
+        Two parameters of a sweep.
+    cars
+        The sweep's cars.
+
+    Returns
+    -------
+    bool
+
+    """
     if p.kind != q.kind or p.name != q.name:
         return False
     if p.kind != "car":

@@ -73,23 +73,23 @@ from railwear.sweep_parameters import (
     MonteCarlo,
     Parameter,
     Run,
-    _cars_with,
-    _check_car_value,
-    _check_table,
-    _classify,
-    _convert,
-    _did_you_mean,
-    _fail,
-    _flatten,
-    _is_float_hint,
-    _overlaps,
-    _parse_distribution,
-    _profile_value,
-    _text,
-    _type_name,
-    _values_text,
+    cars_with_parameter,
+    check_car_value,
+    check_table,
+    classify_key,
+    convert_value,
+    did_you_mean,
+    flatten_table,
     identity,
+    is_float_hint,
+    message_text,
+    parameters_overlap,
+    parse_distribution,
+    profile_value,
     run_id,
+    spec_error,
+    type_name,
+    values_text,
 )
 
 __all__ = ["PRESETS", "SWEEP_KEYS", "TABLES", "SweepSpec", "load_spec"]
@@ -207,7 +207,7 @@ class SweepSpec:
             if p.kind == "car":
                 return True
             values = self.vary.get(p, ())
-            return _is_float_hint(p.hint) and all(
+            return is_float_hint(p.hint) and all(
                 isinstance(v, int | float) and not isinstance(v, bool) for v in values
             )
         raise KeyError(key)
@@ -224,7 +224,7 @@ class SweepSpec:
         """Return one line per varied parameter: its values or distribution."""
         lines = []
         for p, values in self.vary.items():
-            lines.append(f"{p.key}: {', '.join(_text(v) for v in values)}")
+            lines.append(f"{p.key}: {', '.join(message_text(v) for v in values)}")
         if self.seeds is not None:
             lines.append(f"seeds: {', '.join(str(s) for s in self.seeds)}")
         if self.monte_carlo is not None:
@@ -252,46 +252,46 @@ def _parse(data: Mapping[str, Any], name: str, source: Path | None, base_dir: Pa
         raise SpecError("the sweep spec must be a table", field=None)
     for key in data:
         if key not in TABLES:
-            hint = _did_you_mean(key, TABLES)
-            raise _fail(key, f"unknown table{hint}; a sweep spec has {', '.join(TABLES)}")
-    sweep = _check_table("sweep", data.get("sweep", {}))
+            hint = did_you_mean(key, TABLES)
+            raise spec_error(key, f"unknown table{hint}; a sweep spec has {', '.join(TABLES)}")
+    sweep = check_table("sweep", data.get("sweep", {}))
     for key in sweep:
         if key not in SWEEP_KEYS:
-            raise _fail(f"sweep.{key}", f"unknown key; [sweep] takes {', '.join(SWEEP_KEYS)}")
-    title = str(_convert("sweep.name", str, sweep.get("name", name)))
-    description = str(_convert("sweep.description", str, sweep.get("description", "")))
-    tasks = _convert("sweep.tasks", str, sweep.get("tasks", "cycles"))
+            raise spec_error(f"sweep.{key}", f"unknown key; [sweep] takes {', '.join(SWEEP_KEYS)}")
+    title = str(convert_value("sweep.name", str, sweep.get("name", name)))
+    description = str(convert_value("sweep.description", str, sweep.get("description", "")))
+    tasks = convert_value("sweep.tasks", str, sweep.get("tasks", "cycles"))
     if tasks not in ("cycles", "cases"):
-        raise _fail("sweep.tasks", f"must be cycles or cases, not {tasks!r}")
-    retries = cast(int, _convert("sweep.retries", int, sweep.get("retries", 2)))
+        raise spec_error("sweep.tasks", f"must be cycles or cases, not {tasks!r}")
+    retries = cast(int, convert_value("sweep.retries", int, sweep.get("retries", 2)))
     if retries < 0:
-        raise _fail("sweep.retries", f"must be >= 0, got {retries}")
+        raise spec_error("sweep.retries", f"must be >= 0, got {retries}")
 
     paths: dict[str, str] = {}
-    base, all_cars, origins = _parse_base(_check_table("base", data.get("base", {})), base_dir)
-    vary_table = dict(_check_table("vary", data.get("vary", {})))
-    mode = _convert("vary.mode", str, vary_table.pop("mode", "product"))
+    base, all_cars, origins = _parse_base(check_table("base", data.get("base", {})), base_dir)
+    vary_table = dict(check_table("vary", data.get("vary", {})))
+    mode = convert_value("vary.mode", str, vary_table.pop("mode", "product"))
     if mode not in ("product", "zip"):
-        raise _fail("vary.mode", f"must be product or zip, not {mode!r}")
+        raise spec_error("vary.mode", f"must be product or zip, not {mode!r}")
     seeds_value = data.get("seeds")
     seeds_path = "seeds"
     if "seeds" in vary_table:
         if seeds_value is not None:
-            raise _fail("vary.seeds", "the seeds are given twice (seeds and vary.seeds)")
+            raise spec_error("vary.seeds", "the seeds are given twice (seeds and vary.seeds)")
         seeds_value, seeds_path = vary_table.pop("seeds"), "vary.seeds"
     vary = _parse_vary(vary_table, base, mode, base_dir, paths)
     seeds = None if seeds_value is None else _parse_seeds(seeds_path, seeds_value, base)
     if seeds is not None and _SEED in vary:
-        raise _fail(seeds_path, "the seeds are given twice (vary.seed and seeds)")
+        raise spec_error(seeds_path, "the seeds are given twice (vary.seed and seeds)")
     mc = None
     if "monte_carlo" in data:
-        mc = _parse_monte_carlo(_check_table("monte_carlo", data["monte_carlo"]), base)
+        mc = _parse_monte_carlo(check_table("monte_carlo", data["monte_carlo"]), base)
         for p in mc.distributions:
-            clash = next((q for q in vary if _overlaps(p, q, base.cars)), None)
+            clash = next((q for q in vary if parameters_overlap(p, q, base.cars)), None)
             if clash is not None:
-                raise _fail(f"monte_carlo.{p.key}", f"also varied as vary.{clash.key}")
+                raise spec_error(f"monte_carlo.{p.key}", f"also varied as vary.{clash.key}")
             if p == _SEED and seeds is not None:
-                raise _fail("monte_carlo.seed", "the seeds are set by seeds")
+                raise spec_error("monte_carlo.seed", "the seeds are set by seeds")
     spec = SweepSpec(
         name=title,
         description=description,
@@ -312,10 +312,10 @@ def _parse(data: Mapping[str, Any], name: str, source: Path | None, base_dir: Pa
     seen: dict[str, int] = {}
     for r in runs:
         if r.id in seen:
-            raise _fail(
+            raise spec_error(
                 "vary",
                 f"runs {seen[r.id]} and {r.index} resolve to the same configuration "
-                f"({_values_text(r.values)})",
+                f"({values_text(r.values)})",
             )
         seen[r.id] = r.index
     return spec
@@ -325,43 +325,43 @@ def _parse_base(
     table: Mapping[str, Any], base_dir: Path
 ) -> tuple[Cycle, dict[str, float], dict[str, str]]:
     table = dict(table)
-    preset = _convert("base.preset", str, table.pop("preset", "paper"))
+    preset = convert_value("base.preset", str, table.pop("preset", "paper"))
     if preset not in PRESETS:
-        raise _fail("base.preset", f"unknown preset {preset!r} ({', '.join(PRESETS)})")
+        raise spec_error("base.preset", f"unknown preset {preset!r} ({', '.join(PRESETS)})")
     config = PRESETS[preset]()
     fields: dict[str, object] = {}
     cars: dict[str, dict[str, float]] = {}
     origins: dict[str, str] = {}
     given = table.pop("car_parameters", None)
     if given is not None:
-        for car, ov in _check_table("base.car_parameters", given).items():
-            for k, v in _check_table(f"base.car_parameters.{car}", ov).items():
+        for car, ov in check_table("base.car_parameters", given).items():
+            for k, v in check_table(f"base.car_parameters.{car}", ov).items():
                 table[f"{car}.{k}"] = v
-    for path, parts, value in _flatten(table, "base", lambda v: False):
-        p = _classify(path, parts, "[base]")
+    for path, parts, value in flatten_table(table, "base", lambda v: False):
+        p = classify_key(path, parts, "[base]")
         if p.kind == "field":
-            v = _convert(path, p.hint, value)
+            v = convert_value(path, p.hint, value)
             if p.name in PROFILE_FIELDS:
-                v = _profile_value(path, str(v), PROFILE_FIELDS[p.name], base_dir)[0]
+                v = profile_value(path, str(v), PROFILE_FIELDS[p.name], base_dir)[0]
             fields[p.name] = v
             origins[p.name] = path
         else:
-            v = float(cast(float, _convert(path, float, value)))
-            assert p.car is not None  # a car parameter names its car (_classify)
-            _check_car_value(path, p.name, v, p.car)
+            v = float(cast(float, convert_value(path, float, value)))
+            assert p.car is not None  # a car parameter names its car (classify_key)
+            check_car_value(path, p.name, v, p.car)
             cars.setdefault(p.car or "car", {})[p.name] = v
             origins[p.key] = path
     config = config.updated(fields)
     both = cars.pop("car", {})
     for car in cars:
         if car not in config.cars:
-            raise _fail(
+            raise spec_error(
                 origins[f"{car}.{next(iter(cars[car]))}"],
                 f"the {car} car is not in base.cars {list(config.cars)}",
             )
         for k in cars[car]:
             if k in both:
-                raise _fail(f"base.{car}.{k}", f"also set for both cars by base.car.{k}")
+                raise spec_error(f"base.{car}.{k}", f"also set for both cars by base.car.{k}")
     overrides: dict[str, dict[str, float]] = {
         car: dict(config.car_parameters.get(car, {})) for car in config.car_parameters
     }
@@ -373,7 +373,7 @@ def _parse_base(
     _validate(config, lambda arg: origins.get(arg or "", f"base.{arg}" if arg else "base"))
     for name, kind in PROFILE_FIELDS.items():
         if name not in fields:  # the preset's, checked too
-            _profile_value(origins.get(name, f"base.{name}"), config.value(name), kind, base_dir)
+            profile_value(origins.get(name, f"base.{name}"), config.value(name), kind, base_dir)
     return config, both, origins
 
 
@@ -381,60 +381,59 @@ def _validate(config: Cycle, origin: Callable[[str | None], str]) -> None:
     try:
         config.validate()
     except InvalidArgumentError as exc:
-        raise _fail(origin(exc.argument), str(exc)) from exc
+        raise spec_error(origin(exc.argument), str(exc)) from exc
 
 
 def _parse_vary(
     table: Mapping[str, Any], base: Cycle, mode: str, base_dir: Path, paths: dict[str, str]
 ) -> dict[Parameter, tuple[object, ...]]:
     vary: dict[Parameter, tuple[object, ...]] = {}
-    for path, parts, value in _flatten(table, "vary", lambda v: False):
-        p = _classify(path, parts, "[vary]")
+    for path, parts, value in flatten_table(table, "vary", lambda v: False):
+        p = classify_key(path, parts, "[vary]")
         if p in vary:
-            raise _fail(path, "given twice")
-        clash = next((q for q in vary if _overlaps(p, q, base.cars)), None)
+            raise spec_error(path, "given twice")
+        clash = next((q for q in vary if parameters_overlap(p, q, base.cars)), None)
         if clash is not None:
-            raise _fail(path, f"also varied as vary.{clash.key}")
+            raise spec_error(path, f"also varied as vary.{clash.key}")
         if not isinstance(value, list):
-            raise _fail(
+            raise spec_error(
                 path,
-                f"must be a list of values, not {_type_name(value)} (a single value goes in "
-                "[base])",
+                f"must be a list of values, not {type_name(value)} (a single value goes in [base])",
             )
         if not value:
-            raise _fail(path, "empty list")
+            raise spec_error(path, "empty list")
         values: list[object] = []
         for i, v in enumerate(value):
             item = f"{path}[{i}]"
             if p.kind == "car":
-                fv = float(cast(float, _convert(item, float, v)))
-                assert p.car is not None  # a car parameter names its car (_classify)
-                _check_car_value(item, p.name, fv, p.car)
+                fv = float(cast(float, convert_value(item, float, v)))
+                assert p.car is not None  # a car parameter names its car (classify_key)
+                check_car_value(item, p.name, fv, p.car)
                 if p.car in ("motor", "unpowered") and p.car not in base.cars:
-                    raise _fail(path, f"the {p.car} car is not in base.cars {list(base.cars)}")
+                    raise spec_error(path, f"the {p.car} car is not in base.cars {list(base.cars)}")
                 values.append(fv)
             else:
-                cv = _convert(item, p.hint, v)
+                cv = convert_value(item, p.hint, v)
                 if p.name in PROFILE_FIELDS:
-                    paths[str(cv)] = _profile_value(
-                        item, str(cv), PROFILE_FIELDS[p.name], base_dir
-                    )[0]
+                    paths[str(cv)] = profile_value(item, str(cv), PROFILE_FIELDS[p.name], base_dir)[
+                        0
+                    ]
                 run_value = paths.get(cv, cv) if isinstance(cv, str) else cv
                 cand = base.updated({p.name: run_value})
                 try:
                     cand.validate()
                 except InvalidArgumentError as exc:
                     if exc.argument == p.name:
-                        raise _fail(item, str(exc)) from exc
+                        raise spec_error(item, str(exc)) from exc
                 values.append(cv)
         for i, v in enumerate(values):
             if v in values[:i]:
-                raise _fail(f"{path}[{i}]", f"repeats the value {_text(v)}")
+                raise spec_error(f"{path}[{i}]", f"repeats the value {message_text(v)}")
         vary[p] = tuple(values)
     if mode == "zip" and vary:
         lengths = {p.key: len(v) for p, v in vary.items()}
         if len(set(lengths.values())) > 1:
-            raise _fail(
+            raise spec_error(
                 "vary.mode",
                 "zip needs lists of one length: "
                 + ", ".join(f"{k} has {n}" for k, n in lengths.items()),
@@ -445,19 +444,21 @@ def _parse_vary(
 def _parse_seeds(path: str, value: object, base: Cycle) -> tuple[int, ...]:
     if isinstance(value, int) and not isinstance(value, bool):
         if value < 1:
-            raise _fail(path, f"a count of seeds must be >= 1, got {value}")
+            raise spec_error(path, f"a count of seeds must be >= 1, got {value}")
         return tuple(base.track.seed + k for k in range(value))
     if not isinstance(value, list):
-        raise _fail(path, f"must be a count or a list of integer seeds, not {_type_name(value)}")
+        raise spec_error(
+            path, f"must be a count or a list of integer seeds, not {type_name(value)}"
+        )
     if not value:
-        raise _fail(path, "empty list")
+        raise spec_error(path, "empty list")
     seeds = []
     for i, s in enumerate(value):
-        s = cast(int, _convert(f"{path}[{i}]", int, s))
+        s = cast(int, convert_value(f"{path}[{i}]", int, s))
         if s < 0:
-            raise _fail(f"{path}[{i}]", f"must be >= 0, got {s}")
+            raise spec_error(f"{path}[{i}]", f"must be >= 0, got {s}")
         if s in seeds:
-            raise _fail(f"{path}[{i}]", f"repeats the seed {s}")
+            raise spec_error(f"{path}[{i}]", f"repeats the seed {s}")
         seeds.append(s)
     return tuple(seeds)
 
@@ -465,52 +466,56 @@ def _parse_seeds(path: str, value: object, base: Cycle) -> tuple[int, ...]:
 def _parse_monte_carlo(table: Mapping[str, Any], base: Cycle) -> MonteCarlo:
     table = dict(table)
     if "samples" not in table:
-        raise _fail("monte_carlo.samples", "missing (the number of samples)")
-    samples = cast(int, _convert("monte_carlo.samples", int, table.pop("samples")))
+        raise spec_error("monte_carlo.samples", "missing (the number of samples)")
+    samples = cast(int, convert_value("monte_carlo.samples", int, table.pop("samples")))
     if samples < 1:
-        raise _fail("monte_carlo.samples", f"must be >= 1, got {samples}")
-    seed = cast(int, _convert("monte_carlo.seed", int, table.pop("seed", 0)))
+        raise spec_error("monte_carlo.samples", f"must be >= 1, got {samples}")
+    seed = cast(int, convert_value("monte_carlo.seed", int, table.pop("seed", 0)))
     if seed < 0:
-        raise _fail("monte_carlo.seed", f"must be >= 0, got {seed}")
-    method = _convert("monte_carlo.method", str, table.pop("method", "random"))
+        raise spec_error("monte_carlo.seed", f"must be >= 0, got {seed}")
+    method = convert_value("monte_carlo.method", str, table.pop("method", "random"))
     if method not in ("random", "latin-hypercube"):
-        raise _fail("monte_carlo.method", f"must be random or latin-hypercube, not {method!r}")
+        raise spec_error("monte_carlo.method", f"must be random or latin-hypercube, not {method!r}")
     dists: dict[Parameter, Distribution] = {}
-    for path, parts, value in _flatten(table, "monte_carlo", lambda v: "dist" in v):
-        p = _classify(path, parts, "[monte_carlo]")
-        if p.kind == "field" and not _is_float_hint(p.hint):
-            raise _fail(
+    for path, parts, value in flatten_table(table, "monte_carlo", lambda v: "dist" in v):
+        p = classify_key(path, parts, "[monte_carlo]")
+        if p.kind == "field" and not is_float_hint(p.hint):
+            raise spec_error(
                 path,
                 f"only numeric parameters can be sampled ({p.key} is {p.hint}); list its values "
                 "in [vary]" + (" or use seeds" if p == _SEED else ""),
             )
         if p.kind == "car" and p.car in ("motor", "unpowered") and p.car not in base.cars:
-            raise _fail(path, f"the {p.car} car is not in base.cars {list(base.cars)}")
-        clash = next((q for q in dists if _overlaps(p, q, base.cars)), None)
+            raise spec_error(path, f"the {p.car} car is not in base.cars {list(base.cars)}")
+        clash = next((q for q in dists if parameters_overlap(p, q, base.cars)), None)
         if clash is not None:
-            raise _fail(path, f"also sampled as monte_carlo.{clash.key}")
-        dists[p] = _parse_distribution(path, value)
+            raise spec_error(path, f"also sampled as monte_carlo.{clash.key}")
+        dists[p] = parse_distribution(path, value)
     if not dists:
-        raise _fail("monte_carlo", "no parameter to sample (e.g. track.friction = {dist = ...})")
+        raise spec_error(
+            "monte_carlo", "no parameter to sample (e.g. track.friction = {dist = ...})"
+        )
     mc = MonteCarlo(samples, seed, method, dists)
     for p, values in mc.sample().items():
         for k, v in enumerate(values):
             path = f"monte_carlo.{p.key}"
             fix = "; bound the distribution (uniform, or truncnormal with low and high)"
             if not math.isfinite(v):
-                raise _fail(path, f"sample {k} is not finite ({v}){fix}")
+                raise spec_error(path, f"sample {k} is not finite ({v}){fix}")
             if p.kind == "car":
                 try:
-                    for car in _cars_with(p.name, vehicle.PRESETS):
+                    for car in cars_with_parameter(p.name, vehicle.PRESETS):
                         vehicle.Car.preset(car, {p.name: float(v)})
                 except InvalidArgumentError as exc:
-                    raise _fail(path, f"sample {k} = {v:g} is out of range ({exc}){fix}") from exc
+                    raise spec_error(
+                        path, f"sample {k} = {v:g} is out of range ({exc}){fix}"
+                    ) from exc
             else:
                 try:
                     base.updated({p.name: float(v)}).validate()
                 except InvalidArgumentError as exc:
                     if exc.argument == p.name:
-                        raise _fail(path, f"sample {k} = {v:g}: {exc}{fix}") from exc
+                        raise spec_error(path, f"sample {k} = {v:g}: {exc}{fix}") from exc
     return mc
 
 
@@ -551,16 +556,18 @@ def _expand(spec: SweepSpec) -> list[Run]:
                         return "base"
                     return src.get(arg, origins.get(arg, f"base.{arg}"))
 
-                where = _values_text({p.key: v for p, v, _ in assign})
+                where = values_text({p.key: v for p, v, _ in assign})
                 try:
                     config.validate()
                 except InvalidArgumentError as exc:
-                    raise _fail(origin(exc.argument), f"{exc} (in the run with {where})") from exc
+                    raise spec_error(
+                        origin(exc.argument), f"{exc} (in the run with {where})"
+                    ) from exc
                 used = {}
                 for name, kind in PROFILE_FIELDS.items():
                     text = config.value(name)
                     if text not in profs:
-                        profs[text] = _profile_value(origin(name), text, kind, spec.base_dir)[1]
+                        profs[text] = profile_value(origin(name), text, kind, spec.base_dir)[1]
                     used[name] = profs[text]
                 ident = identity(config, used)
                 runs.append(

@@ -27,7 +27,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
-from railwear._args import arrays, finite_array, scalar, shaped
+from railwear._args import arrays, check_entries, finite_array, number, shaped
 from railwear.errors import InvalidArgumentError
 
 __all__ = [
@@ -75,45 +75,6 @@ PAPER_TABLE_1: tuple[tuple[float, float, float, float], ...] = (
 )
 #: Share of tangent track in paper Table 1.
 PAPER_TANGENT_SHARE = 0.719
-
-
-# ---------------------------------------------------------------------------------------
-# Argument checks
-# ---------------------------------------------------------------------------------------
-
-
-def _number(
-    name: str,
-    value: object,
-    *,
-    minimum: float | None = None,
-    strict: bool = False,
-    maximum: float | None = None,
-    allow_inf: bool = False,
-) -> float:
-    """Return ``value`` as a float checked against a range, or raise naming ``name``."""
-    x = scalar(name, value)
-    if math.isnan(x) or (math.isinf(x) and not allow_inf):
-        raise InvalidArgumentError(f"`{name}` must be finite, not {x}", argument=name, value=x)
-    if minimum is not None and (x < minimum or (strict and x == minimum)):
-        rel = ">" if strict else ">="
-        raise InvalidArgumentError(
-            f"`{name}` = {x} must be {rel} {minimum}", argument=name, value=x
-        )
-    if maximum is not None and x > maximum:
-        raise InvalidArgumentError(f"`{name}` = {x} must be <= {maximum}", argument=name, value=x)
-    return x
-
-
-def _check_entries(name: str, arr: FloatArray, ok: npt.NDArray[np.bool_], rule: str) -> None:
-    """Raise InvalidArgumentError at the first entry of ``arr`` where ``ok`` is False."""
-    bad = np.flatnonzero(~ok)
-    if bad.size:
-        i = int(bad[0])
-        v = float(arr[i])
-        raise InvalidArgumentError(
-            f"`{name}` must be {rule}, got {v} at index {i}", argument=name, index=i, value=v
-        )
 
 
 # ---------------------------------------------------------------------------------------
@@ -217,9 +178,9 @@ class TrackCase:
     def __post_init__(self) -> None:
         set_ = object.__setattr__
         set_(
-            self, "radius", _number("radius", self.radius, minimum=0.0, strict=True, allow_inf=True)
+            self, "radius", number("radius", self.radius, minimum=0.0, strict=True, allow_inf=True)
         )
-        set_(self, "superelevation", _number("superelevation", self.superelevation, minimum=0.0))
+        set_(self, "superelevation", number("superelevation", self.superelevation, minimum=0.0))
         if self.superelevation >= RAIL_SPACING:
             raise InvalidArgumentError(
                 f"`superelevation` = {self.superelevation} m must be below the rail spacing "
@@ -234,7 +195,7 @@ class TrackCase:
             "exit_transition_length",
             "exit_tangent_length",
         ):
-            set_(self, name, _number(name, getattr(self, name), minimum=0.0))
+            set_(self, name, number(name, getattr(self, name), minimum=0.0))
         if self.length <= 0.0:
             raise InvalidArgumentError(
                 "a track case needs a positive total length (all of `tangent_length`, "
@@ -248,7 +209,7 @@ class TrackCase:
                 argument="direction",
             )
         set_(self, "direction", int(d))
-        set_(self, "share", _number("share", self.share, minimum=0.0, maximum=1.0))
+        set_(self, "share", number("share", self.share, minimum=0.0, maximum=1.0))
 
     # -- constructors -----------------------------------------------------------------
 
@@ -268,7 +229,7 @@ class TrackCase:
         TrackCase
 
         """
-        length = _number("length", length, minimum=0.0, strict=True)
+        length = number("length", length, minimum=0.0, strict=True)
         return cls(name, math.inf, 0.0, 0.0, 0.0, tangent_length=length)
 
     def mirrored(self) -> TrackCase:
@@ -301,7 +262,7 @@ class TrackCase:
         TrackCase
 
         """
-        length = _number("length", length, minimum=0.0, strict=True)
+        length = number("length", length, minimum=0.0, strict=True)
         fixed = self.transition_length + self.exit_transition_length
         free = self.tangent_length + self.curve_length + self.exit_tangent_length
         if length > self.length * (1.0 + 1e-12):
@@ -417,10 +378,10 @@ class TrackCase:
         t = sc - start[i]
         dk = (k1[i] - k0[i]) / ell[i]
         dp = (p1[i] - p0[i]) / ell[i]
-        return _linear_sample(sq, sc, t, k0[i], dk, p0[i], dp, psi0[i])
+        return linear_sample(sq, sc, t, k0[i], dk, p0[i], dp, psi0[i])
 
 
-def _linear_sample(
+def linear_sample(
     s: FloatArray,
     s_clipped: FloatArray,
     t: FloatArray,
@@ -435,7 +396,26 @@ def _linear_sample(
     Per point: ``t`` from the start of its piece (of the clipped arc length), the
     curvature, cant angle and heading at that start and the slopes of the piece; beyond
     the track's ends (``s != s_clipped``) curvature and cant hold, the heading goes on at
-    that curvature and the slopes are zero. For :class:`TrackCase` and measured cases.
+    that curvature and the slopes are zero. For :class:`TrackCase` and measured cases
+    (:class:`railwear.measured.MeasuredCase`).
+
+    Parameters
+    ----------
+    s, s_clipped
+        Arc length of each point, m, and the same clipped to the track's ends.
+    t
+        Distance of each point from the start of its piece, m (of ``s_clipped``).
+    kappa0, dkappa
+        Curvature at the start of the piece, 1/m, and its slope, 1/m^2.
+    phi0, dphi
+        Cant angle at the start of the piece, rad, and its slope, rad/m.
+    psi0
+        Heading at the start of the piece, rad.
+
+    Returns
+    -------
+    TrackSample
+
     """
     kappa = kappa0 + dkappa * t
     phi = phi0 + dphi * t
@@ -486,7 +466,7 @@ def paper_cases(unit_length: float = PAPER_UNIT_LENGTH) -> tuple[TrackCase, ...]
         R 3000, 7000, 8000, 9000, 10000, 12000 m, in Table 1's order.
 
     """
-    u = _number("unit_length", unit_length, minimum=0.0, strict=True)
+    u = number("unit_length", unit_length, minimum=0.0, strict=True)
     transitions = sum(row[3] for row in PAPER_TABLE_1)
     tangent_total = PAPER_TANGENT_SHARE * u - transitions
     if tangent_total < 0.0:
@@ -535,8 +515,8 @@ def balance_speed(radius: npt.ArrayLike, cant: npt.ArrayLike) -> FloatArray | fl
 
     """
     shape, (r, h) = arrays(radius=radius, cant=cant)
-    _check_entries("radius", r, np.isfinite(r) & (r > 0.0), "finite and > 0")
-    _check_entries(
+    check_entries("radius", r, np.isfinite(r) & (r > 0.0), "finite and > 0")
+    check_entries(
         "cant", h, np.isfinite(h) & (h >= 0.0) & (h < RAIL_SPACING), f"in [0, {RAIL_SPACING})"
     )
     return shaped(shape, np.sqrt(GRAVITY * r * h / RAIL_SPACING))
@@ -566,9 +546,9 @@ def unbalanced_lateral_acceleration(
 
     """
     shape, (vv, r, h) = arrays(v=v, radius=radius, cant=cant)
-    _check_entries("v", vv, np.isfinite(vv), "finite")
-    _check_entries("radius", r, ~np.isnan(r) & (r > 0.0), "> 0 (inf for tangent)")
-    _check_entries(
+    check_entries("v", vv, np.isfinite(vv), "finite")
+    check_entries("radius", r, ~np.isnan(r) & (r > 0.0), "> 0 (inf for tangent)")
+    check_entries(
         "cant", h, np.isfinite(h) & (h >= 0.0) & (h < RAIL_SPACING), f"in [0, {RAIL_SPACING})"
     )
     return shaped(shape, vv * vv / r - GRAVITY * h / RAIL_SPACING)
