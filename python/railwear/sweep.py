@@ -63,29 +63,29 @@ from railwear.errors import InvalidArgumentError, RailwearError, SpecError
 from railwear.progress import ProgressBar
 from railwear.sweep_backends import (
     Outcomes,
-    _dask_available,
-    _dask_cases,
-    _dask_client,
-    _dask_cycles,
-    _import_dask,
-    _rayon_plugin,
-    _serial,
+    dask_available,
+    dask_client,
+    import_dask,
     local_cluster,
+    rayon_plugin,
+    run_cases_on_dask,
+    run_cycles_on_dask,
+    run_serially,
 )
 from railwear.sweep_parameters import Run
 from railwear.sweep_report import summary_markdown
 from railwear.sweep_spec import SweepSpec, load_spec
 from railwear.sweep_store import (
-    _EXTRA,
-    _KEPT,
+    DASK_EXTRA,
+    KEPT_STATUSES,
     STATUSES,
     RunRecord,
     SweepResult,
-    _atomic_text,
-    _load_record,
-    _save_record,
-    _write_spec,
-    _write_table,
+    load_record,
+    save_record,
+    write_spec,
+    write_table,
+    write_text_atomic,
 )
 
 __all__ = [
@@ -184,20 +184,20 @@ def run_sweep(
         )
     if backend is None:
         wants = scheduler is not None or client is not None or workers is not None
-        backend = "dask" if wants or _dask_available() else "serial"
+        backend = "dask" if wants or dask_available() else "serial"
     if backend == "dask":
-        _import_dask()
+        import_dask()
     runs = spec.runs()
     folder = Path(out)
     (folder / "runs").mkdir(parents=True, exist_ok=True)
-    _write_spec(folder, spec, runs)
+    write_spec(folder, spec, runs)
     records: list[RunRecord] = []
     pending: list[Run] = []
     for run in runs:
-        rec = _load_record(folder, run)
+        rec = load_record(folder, run)
         if (
             rec is not None
-            and rec.status in _KEPT
+            and rec.status in KEPT_STATUSES
             and not (retry_failed and rec.status == "failed")
         ):
             records.append(rec)
@@ -205,7 +205,7 @@ def run_sweep(
             records.append(RunRecord(run.index, run.id, dict(run.values), run.sample))
             pending.append(run)
     result = SweepResult(spec, folder, records, skipped=len(runs) - len(pending))
-    _write_table(folder, result)
+    write_table(folder, result)
     bar = ProgressBar(
         len(runs), "railwear sweep (runs)", progress is True, done=len(runs) - len(pending)
     )
@@ -223,25 +223,27 @@ def run_sweep(
             if not pending:
                 outcomes: Outcomes = iter(())
             elif backend == "serial":
-                outcomes = _serial(pending, folder)
+                outcomes = run_serially(pending, folder)
             else:
                 c, local = stack.enter_context(
-                    _dask_client(client, scheduler, workers, threads_per_worker)
+                    dask_client(client, scheduler, workers, threads_per_worker)
                 )
                 if client is not None or scheduler is not None:
-                    c.register_plugin(_rayon_plugin(threads_per_worker))
+                    c.register_plugin(rayon_plugin(threads_per_worker))
                 shared = local if shared_storage is None else shared_storage
                 if spec.tasks == "cases":
-                    outcomes = _dask_cases(c, pending, folder, spec)
+                    outcomes = run_cases_on_dask(c, pending, folder, spec)
                 else:
-                    outcomes = _dask_cycles(c, pending, folder, spec, shared, threads_per_worker)
+                    outcomes = run_cycles_on_dask(
+                        c, pending, folder, spec, shared, threads_per_worker
+                    )
             stack.callback(getattr(outcomes, "close", lambda: None))
             for run, outcome in outcomes:
                 rec = RunRecord.from_outcome(run, outcome)
-                _save_record(folder, run, rec)
+                save_record(folder, run, rec)
                 records[run.index] = rec
                 result.executed += 1
-                _write_table(folder, result)
+                write_table(folder, result)
                 mm = ", ".join(
                     f"{car[0].upper()} {d * 1e3:.3f}" for car, d in rec.max_depth.items()
                 )
@@ -251,10 +253,10 @@ def run_sweep(
     except BaseException:
         bar.close()
         with contextlib.suppress(Exception):
-            _atomic_text(folder / "summary.md", summary_markdown(result, figures=()))
+            write_text_atomic(folder / "summary.md", summary_markdown(result, figures=()))
         raise
     figs = sweep_plots.sweep_figures(result) if figures else []
-    _atomic_text(folder / "summary.md", summary_markdown(result, figures=figs))
+    write_text_atomic(folder / "summary.md", summary_markdown(result, figures=figs))
     return result
 
 
@@ -300,7 +302,7 @@ def main(args: argparse.Namespace) -> int:
         for line in spec.describe():
             print(f"  {line}")
         for r in runs:
-            rec = _load_record(out, r)
+            rec = load_record(out, r)
             status = rec.status if rec is not None else "pending"
             values = ", ".join(f"{k} = {value_text(v)}" for k, v in r.values.items())
             print(f"  {r.index:4d} {r.id} {status:8s} {values}")
@@ -308,10 +310,10 @@ def main(args: argparse.Namespace) -> int:
     if args.serial and (args.scheduler or args.workers):
         return _cli.fail(PROG, "--serial runs here: --scheduler and --workers need Dask")
     backend = "serial" if args.serial else None
-    if backend is None and not _dask_available():
+    if backend is None and not dask_available():
         if args.scheduler or args.workers:
-            return _cli.fail(PROG, _EXTRA)
-        print(f"railwear: Dask is not installed ({_EXTRA}): running the sweep serially")
+            return _cli.fail(PROG, DASK_EXTRA)
+        print(f"railwear: Dask is not installed ({DASK_EXTRA}): running the sweep serially")
         backend = "serial"
     where = (
         "serially"

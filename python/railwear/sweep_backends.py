@@ -3,8 +3,8 @@
 A run's task (:func:`_run_task`: its configuration and profiles as plain data in, its
 outcome as plain data out, so that it can go to another process or machine) runs one
 whole :func:`railwear.cycle.run_cycle`; the backends yield the runs' outcomes as they
-finish: :func:`_serial` in this process, :func:`_dask_cycles` (a task per cycle) and
-:func:`_dask_cases` (the cycles' (car, case) simulations as tasks) on a Dask cluster
+finish: :func:`run_serially` in this process, :func:`run_cycles_on_dask` (a task per cycle) and
+:func:`run_cases_on_dask` (the cycles' (car, case) simulations as tasks) on a Dask cluster
 (:func:`local_cluster`, or an existing one by its scheduler's address or client).
 Separate from :mod:`railwear.sweep`, which decides which runs to execute and stores their
 outcomes (:mod:`railwear.sweep_store`), because it holds all that depends on how and where
@@ -38,7 +38,7 @@ from railwear.profiles import Profile
 from railwear.profiles.profile import Kind
 from railwear.sweep_parameters import Run, config_from_json, config_to_json
 from railwear.sweep_spec import SweepSpec
-from railwear.sweep_store import _EXTRA, _atomic_bytes, _run_dir
+from railwear.sweep_store import DASK_EXTRA, run_folder, write_bytes_atomic
 
 __all__ = ["local_cluster"]
 
@@ -179,20 +179,47 @@ def _now() -> str:
 Outcomes = Iterator[tuple[Run, dict[str, Any]]]
 
 
-def _serial(pending: Sequence[Run], out: Path) -> Outcomes:
+def run_serially(pending: Sequence[Run], out: Path) -> Outcomes:
+    """Run ``pending`` one after the other in this process; yield each run's outcome.
+
+    Parameters
+    ----------
+    pending
+        The runs to do.
+    out
+        The sweep's folder.
+
+    Yields
+    ------
+    tuple of (Run, outcome)
+        A run that raised yields its error's outcome; the others go on.
+
+    """
     for run in pending:
         try:
-            outcome = _run_task(_payload(run, _run_dir(out, run), None))
+            outcome = _run_task(_payload(run, run_folder(out, run), None))
         except Exception as exc:
             outcome = _error_outcome(exc)
         yield run, outcome
 
 
-def _import_dask() -> Any:
+def import_dask() -> Any:
+    """Return the module ``distributed``, or raise naming the extra to install.
+
+    Returns
+    -------
+    module
+
+    Raises
+    ------
+    MissingDependencyError
+        Dask distributed is not installed (:data:`railwear.sweep_store.DASK_EXTRA`).
+
+    """
     try:
         import distributed
     except ImportError as exc:
-        raise MissingDependencyError(f"{_EXTRA} (or run serially: --serial)") from exc
+        raise MissingDependencyError(f"{DASK_EXTRA} (or run serially: --serial)") from exc
     return distributed
 
 
@@ -217,7 +244,7 @@ def local_cluster(workers: int | None = None, threads_per_worker: int = 1, **kwa
         ``if __name__ == "__main__":``.
 
     """
-    distributed = _import_dask()
+    distributed = import_dask()
     if threads_per_worker < 1:
         raise InvalidArgumentError(
             f"`threads_per_worker` must be >= 1, got {threads_per_worker}",
@@ -239,13 +266,23 @@ def local_cluster(workers: int | None = None, threads_per_worker: int = 1, **kwa
     )
 
 
-def _rayon_plugin(threads: int | None) -> Any:
+def rayon_plugin(threads: int | None) -> Any:
     """Return a worker plugin that sizes each worker's rayon pool (existing clusters).
 
     ``RAYON_NUM_THREADS`` is set, unless set already, to ``threads`` or the worker's
     Dask threads; it takes effect if the worker has not run a rayon batch yet.
+
+    Parameters
+    ----------
+    threads
+        rayon threads per worker; None: the worker's Dask threads.
+
+    Returns
+    -------
+    distributed.WorkerPlugin
+
     """
-    distributed = _import_dask()
+    distributed = import_dask()
     # A base class found at run time (Dask is optional): Any to the type checker.
     worker_plugin: Any = distributed.WorkerPlugin
 
@@ -263,11 +300,27 @@ def _rayon_plugin(threads: int | None) -> Any:
 
 
 @contextlib.contextmanager
-def _dask_client(
+def dask_client(
     client: Any, scheduler: str | None, workers: int | None, threads: int | None
 ) -> Iterator[tuple[Any, bool]]:
-    """Yield a Dask client and whether its workers share this machine's files."""
-    distributed = _import_dask()
+    """Yield a Dask client and whether its workers share this machine's files.
+
+    Parameters
+    ----------
+    client
+        A client to use; None: one to the scheduler at ``scheduler``, or to an embedded
+        local cluster (:func:`local_cluster`) closed afterwards.
+    scheduler
+        A scheduler's address.
+    workers, threads
+        The local cluster's workers and threads per worker.
+
+    Yields
+    ------
+    tuple of (distributed.Client, bool)
+
+    """
+    distributed = import_dask()
     if client is not None:
         yield client, _is_local(client)
         return
@@ -292,7 +345,7 @@ def _is_local(client: Any) -> bool:
     return bool(hosts) and all(h == host for h in hosts.values())
 
 
-def _dask_cycles(
+def run_cycles_on_dask(
     client: Any,
     pending: Sequence[Run],
     out: Path,
@@ -300,11 +353,33 @@ def _dask_cycles(
     shared: bool,
     threads: int | None,
 ) -> Outcomes:
-    distributed = _import_dask()
+    """Run each of ``pending`` as one Dask task (a whole cycle); yield the outcomes.
+
+    Parameters
+    ----------
+    client
+        The Dask client.
+    pending
+        The runs to do.
+    out
+        The sweep's folder.
+    spec
+        The spec (its retries).
+    shared
+        Whether the workers share this machine's files (else the results come back).
+    threads
+        rayon threads per worker.
+
+    Yields
+    ------
+    tuple of (Run, outcome)
+
+    """
+    distributed = import_dask()
     token = uuid.uuid4().hex[:8]
     futures = {}
     for run in pending:
-        folder = _run_dir(out, run) if shared else None
+        folder = run_folder(out, run) if shared else None
         fut = client.submit(
             _run_task,
             _payload(run, folder, threads),
@@ -326,22 +401,40 @@ def _dask_cycles(
                 outcome = _error_outcome(exc, tb)
             fut.release()
             if "netcdf" in outcome:
-                folder = _run_dir(out, run)
+                folder = run_folder(out, run)
                 folder.mkdir(parents=True, exist_ok=True)
-                _atomic_bytes(folder / "cycle.nc", outcome.pop("netcdf"))
+                write_bytes_atomic(folder / "cycle.nc", outcome.pop("netcdf"))
             yield run, outcome
     finally:
         for f, _ in futures.values():
             f.cancel()
 
 
-def _dask_cases(client: Any, pending: Sequence[Run], out: Path, spec: SweepSpec) -> Outcomes:
+def run_cases_on_dask(client: Any, pending: Sequence[Run], out: Path, spec: SweepSpec) -> Outcomes:
+    """Run ``pending`` here with their track-case runs as Dask tasks; yield the outcomes.
+
+    Parameters
+    ----------
+    client
+        The Dask client.
+    pending
+        The runs to do.
+    out
+        The sweep's folder.
+    spec
+        The spec (its retries).
+
+    Yields
+    ------
+    tuple of (Run, outcome)
+
+    """
     executor = client.get_executor(retries=spec.retries, pure=False)
     threads = sum(client.nthreads().values()) or 1
     concurrency = max(1, min(len(pending), max(2, threads)))
     pool = cf.ThreadPoolExecutor(concurrency, thread_name_prefix="railwear-sweep-run")
     futs = {
-        pool.submit(_execute, _payload(run, _run_dir(out, run), None), executor): run
+        pool.submit(_execute, _payload(run, run_folder(out, run), None), executor): run
         for run in pending
     }
     try:
@@ -357,7 +450,14 @@ def _dask_cases(client: Any, pending: Sequence[Run], out: Path, spec: SweepSpec)
         executor.shutdown(wait=False)
 
 
-def _dask_available() -> bool:
+def dask_available() -> bool:
+    """Return whether Dask distributed can be imported.
+
+    Returns
+    -------
+    bool
+
+    """
     try:
         import distributed  # noqa: F401
     except ImportError:

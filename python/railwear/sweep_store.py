@@ -33,8 +33,11 @@ __all__ = ["STATUSES", "RunRecord", "SweepResult"]
 #: error (run again by a restarted sweep); not run yet.
 STATUSES = ("done", "stopped", "failed", "error", "pending")
 #: Statuses a restarted sweep keeps (``failed`` unless asked to retry).
-_KEPT = ("done", "stopped", "failed")
-_EXTRA = "the Dask backend needs the optional extra railwear[dask]: pip install 'railwear[dask]'"
+KEPT_STATUSES = ("done", "stopped", "failed")
+#: What to install for the Dask backend: the message when Dask distributed is missing.
+DASK_EXTRA = (
+    "the Dask backend needs the optional extra railwear[dask]: pip install 'railwear[dask]'"
+)
 
 
 # -- records -------------------------------------------------------------------------------
@@ -146,23 +149,75 @@ def _cell(value: object) -> object:
 # -- the store -----------------------------------------------------------------------------
 
 
-def _run_dir(out: Path, run: Run) -> Path:
+def run_folder(out: Path, run: Run) -> Path:
+    """Return the folder of ``run``'s files in the sweep's folder ``out``.
+
+    Parameters
+    ----------
+    out
+        The sweep's folder.
+    run
+        The run.
+
+    Returns
+    -------
+    Path
+        ``out/runs/<run id>``.
+
+    """
     return out / "runs" / run.id
 
 
-def _atomic_bytes(path: Path, data: bytes) -> None:
+def write_bytes_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically: a temporary file beside it, then renamed.
+
+    A reader sees the old file or the new one, never a part.
+
+    Parameters
+    ----------
+    path
+        The file.
+    data
+        Its bytes.
+
+    """
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_bytes(data)
     os.replace(tmp, path)
 
 
-def _atomic_text(path: Path, text: str) -> None:
-    _atomic_bytes(path, text.encode())
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically (:func:`write_bytes_atomic`).
+
+    Parameters
+    ----------
+    path
+        The file.
+    text
+        Its text (UTF-8).
+
+    """
+    write_bytes_atomic(path, text.encode())
 
 
-def _load_record(out: Path, run: Run) -> RunRecord | None:
-    """Return the stored record of ``run`` if it has one for the same configuration."""
-    path = _run_dir(out, run) / "run.json"
+def load_record(out: Path, run: Run) -> RunRecord | None:
+    """Return the stored record of ``run`` if it has one for the same configuration.
+
+    Parameters
+    ----------
+    out
+        The sweep's folder.
+    run
+        The run.
+
+    Returns
+    -------
+    RunRecord or None
+        None when there is no record, it cannot be read, or it is of another
+        configuration.
+
+    """
+    path = run_folder(out, run) / "run.json"
     try:
         data = json.loads(path.read_text())
     except (OSError, ValueError):
@@ -172,8 +227,20 @@ def _load_record(out: Path, run: Run) -> RunRecord | None:
     return RunRecord.from_outcome(run, data)
 
 
-def _save_record(out: Path, run: Run, record: RunRecord) -> None:
-    folder = _run_dir(out, run)
+def save_record(out: Path, run: Run, record: RunRecord) -> None:
+    """Write ``record`` as ``run``'s ``run.json`` (atomically), creating its folder.
+
+    Parameters
+    ----------
+    out
+        The sweep's folder.
+    run
+        The run.
+    record
+        Its record.
+
+    """
+    folder = run_folder(out, run)
     folder.mkdir(parents=True, exist_ok=True)
     data = {
         "run_id": run.id,
@@ -197,10 +264,22 @@ def _save_record(out: Path, run: Run, record: RunRecord) -> None:
         "traceback": record.traceback,
         "railwear": __version__,
     }
-    _atomic_text(folder / "run.json", json.dumps(data, indent=1, allow_nan=True) + "\n")
+    write_text_atomic(folder / "run.json", json.dumps(data, indent=1, allow_nan=True) + "\n")
 
 
-def _write_spec(out: Path, spec: SweepSpec, runs: Sequence[Run]) -> None:
+def write_spec(out: Path, spec: SweepSpec, runs: Sequence[Run]) -> None:
+    """Write the sweep's spec and its runs to ``out/sweep.json`` (atomically).
+
+    Parameters
+    ----------
+    out
+        The sweep's folder.
+    spec
+        The spec.
+    runs
+        Its runs.
+
+    """
     data = {
         "name": spec.name,
         "description": spec.description,
@@ -221,11 +300,20 @@ def _write_spec(out: Path, spec: SweepSpec, runs: Sequence[Run]) -> None:
         ],
         "railwear": __version__,
     }
-    _atomic_text(out / "sweep.json", json.dumps(data, indent=1) + "\n")
+    write_text_atomic(out / "sweep.json", json.dumps(data, indent=1) + "\n")
 
 
-def _write_table(out: Path, result: SweepResult) -> None:
-    """Write summary.csv and (with pyarrow) summary.parquet, atomically."""
+def write_table(out: Path, result: SweepResult) -> None:
+    """Write summary.csv and (with pyarrow) summary.parquet, atomically.
+
+    Parameters
+    ----------
+    out
+        The sweep's folder.
+    result
+        The sweep's result (its rows).
+
+    """
     rows = result.rows()
     columns = list(rows[0]) if rows else []
     # A parameter column whose values mix numbers and text (e.g. "none") is text.
@@ -298,7 +386,7 @@ class SweepResult:
     @property
     def complete(self) -> bool:
         """Whether no run is pending or lost (``error``)."""
-        return all(r.status in _KEPT for r in self.records)
+        return all(r.status in KEPT_STATUSES for r in self.records)
 
     def rows(self) -> list[dict[str, object]]:
         """Return the summary table, one dict per run (SI units)."""
@@ -310,7 +398,7 @@ class SweepResult:
         try:
             import pandas as pd
         except ImportError as exc:
-            raise MissingDependencyError(f"dataframe() needs pandas ({_EXTRA})") from exc
+            raise MissingDependencyError(f"dataframe() needs pandas ({DASK_EXTRA})") from exc
         return pd.DataFrame(self.rows())
 
     def run_dir(self, index: int) -> Path:
