@@ -2,7 +2,7 @@
 
 import pytest
 
-from railwear import config, track, vehicle
+from railwear import car_model, config, track, vehicle
 from railwear.irregularities import generate_irregularities, german_high_speed
 
 
@@ -20,7 +20,7 @@ def curve():
 
 def test_unpowered_car_curve_with_irregularities(benchmark, irregularities, curve):
     # 840 m, 10.1 s of running: real-time factor = 10.1 s over the measured time.
-    car = vehicle.Car.preset("unpowered")
+    car = car_model.Car.preset("unpowered")
     vehicle.simulate(car, length=10.0)  # build the process-wide creep table first
     r = benchmark(vehicle.simulate, car, curve, irregularities=irregularities)
     assert r.time[-1] > 10.0
@@ -28,7 +28,7 @@ def test_unpowered_car_curve_with_irregularities(benchmark, irregularities, curv
 
 def test_motor_car_tangent_with_irregularities(benchmark, irregularities):
     # 300 m, 3.6 s of running, drives resolved at 2e-5 s.
-    car = vehicle.Car.preset("motor")
+    car = car_model.Car.preset("motor")
     r = benchmark(vehicle.simulate, car, length=300.0, irregularities=irregularities)
     assert r.time[-1] > 3.5
 
@@ -50,7 +50,7 @@ def test_a_cycle_run_of_each_car(benchmark, as_the_cycle_runs, kind):
     from railwear import cycle
 
     cfg, case, wheel, rail = as_the_cycle_runs
-    car = vehicle.Car.preset(kind)
+    car = car_model.Car.preset(kind)
     vehicle.simulate(car, length=10.0)  # build the process-wide creep table first
     r = benchmark(cycle.simulate_case, cfg, car, case, wheel, rail)
     benchmark.extra_info["simulated_s"] = float(r.time[-1])

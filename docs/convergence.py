@@ -34,7 +34,7 @@ import time
 
 import numpy as np
 
-from railwear import config, cycle, profiles, results, vehicle
+from railwear import car_model, config, cycle, profiles, results, vehicle
 from railwear.errors import RailwearError
 
 GEAR = ("mesh_force_std", "dte_std", "stress_std", "stress_max")
@@ -46,7 +46,7 @@ def _with_dt(dt: float, kind: str | None = None) -> None:
     Every car's, or only the car ``kind``'s (the other at its default).
     """
 
-    def simulate(car: vehicle.Car, *args: object, **kwargs: object) -> vehicle.VehicleResult:
+    def simulate(car: car_model.Car, *args: object, **kwargs: object) -> vehicle.VehicleResult:
         if kind is None or car.label == kind:
             kwargs["dt"] = dt
         return _SIMULATE(car, *args, **kwargs)  # type: ignore[arg-type]
@@ -93,7 +93,7 @@ def statistics(kind: str, dts: list[float]) -> None:
     first: dict[str, np.ndarray] = {}
     for dt in dts:
         _with_dt(dt)
-        r = cycle.simulate_case(cfg, vehicle.Car.preset(kind), case, wheel, rail)
+        r = cycle.simulate_case(cfg, car_model.Car.preset(kind), case, wheel, rail)
         late = r.position > 100.0
         stats = {
             "wheel-load std": r.track_fz.sum(axis=2)[late].std(axis=0),
@@ -126,7 +126,7 @@ def stability(car: str, path: str, dts: list[float]) -> None:
         for name, wheel in wheels.items():
             for case in cfg.cases():
                 try:
-                    cycle.simulate_case(cfg, vehicle.Car.preset(car), case, wheel, rail)
+                    cycle.simulate_case(cfg, car_model.Car.preset(car), case, wheel, rail)
                     verdict = "runs"
                 except RailwearError as exc:
                     verdict = f"diverges: {str(exc)[:100]}"

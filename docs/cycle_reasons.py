@@ -23,7 +23,17 @@ from dataclasses import replace
 
 import numpy as np
 
-from railwear import config, cycle, geometry, irregularities, profiles, results, track, vehicle
+from railwear import (
+    car_model,
+    config,
+    cycle,
+    geometry,
+    irregularities,
+    profiles,
+    results,
+    track,
+    vehicle,
+)
 
 CFG = config.Cycle()
 
@@ -61,7 +71,7 @@ def _drive(wheel: profiles.Profile, case: track.TrackCase, scale: float) -> vehi
     spectrum = config.SPECTRA[CFG.track.spectrum]()
     irr = irregularities.generate_irregularities(spectrum, case.length + 200.0, seed=CFG.track.seed)
     return vehicle.simulate(
-        vehicle.Car.preset("motor"),
+        car_model.Car.preset("motor"),
         case,
         wheel,
         profiles.load(CFG.track.rail_profile),
@@ -83,7 +93,7 @@ def gear(path: str) -> None:
     ):
         for scale in (CFG.track.irregularity_scale, 0.0):
             r = _drive(wheel, tangent, scale)
-            keep = r.position > vehicle.Car.preset("motor").lead + vehicle.IRREGULARITY_FADE
+            keep = r.position > car_model.Car.preset("motor").lead + vehicle.IRREGULARITY_FADE
             g = r.gear_statistics
             fx = r.fx[keep].sum(axis=2).std(axis=0).mean()
             print(

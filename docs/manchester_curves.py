@@ -8,9 +8,9 @@ Run: python docs/manchester_curves.py (about 20 s).
 
 from pathlib import Path
 
-from railwear import geometry, track, vehicle
+from railwear import car_model, geometry, track, vehicle
 
-car = vehicle.Car.from_file(
+car = car_model.Car.from_file(
     Path(__file__).parents[1] / "examples" / "cars" / "manchester-vehicle-1.toml"
 )
 for R, h, v_kmh, trans in ((1200.0, 0.150, 160, 100.0), (400.0, 0.100, 60, 60.0)):

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from railwear import config, cycle, geometry, track, vehicle
+from railwear import car_model, config, cycle, geometry, track, vehicle
 from railwear.errors import CarFileError, InvalidArgumentError
 
 DATA = Path(__file__).parent / "data"
@@ -26,7 +26,7 @@ def test_preset_files_reproduce_the_former_cars_cycle_bit_for_bit() -> None:
 
 def test_presets_are_files_with_every_number_sourced() -> None:
     for label, dof, drives in (("unpowered", 50, 0), ("motor", 86, 4)):
-        car = vehicle.Car.preset(label)
+        car = car_model.Car.preset(label)
         assert (car.label, car.dof, car.drives) == (label, dof, drives)
         assert Path(car.source).name == f"{label}.toml" and Path(car.source).is_file()
         assert car.wheelset_positions == (10.0, 7.5, -7.5, -10.0)
@@ -37,24 +37,24 @@ def test_presets_are_files_with_every_number_sourced() -> None:
             assert np.isfinite(r.value)
             assert r.value > 0 if r.range == "positive" else r.value >= 0, r.name
     # The motor car's drive parameters are not the unpowered car's.
-    assert "motor_mass" in vehicle.Car.preset("motor").parameters()
-    assert "motor_mass" not in vehicle.Car.preset("unpowered").parameters()
+    assert "motor_mass" in car_model.Car.preset("motor").parameters()
+    assert "motor_mass" not in car_model.Car.preset("unpowered").parameters()
     with pytest.raises(InvalidArgumentError, match="presets are"):
-        vehicle.Car.preset("tram")
+        car_model.Car.preset("tram")
 
 
 def test_a_car_written_to_a_file_reads_back_the_same(tmp_path: Path) -> None:
-    car = vehicle.Car.preset("motor", {"primary_kz": 1.3e6, "carbody_mass": 44e3})
+    car = car_model.Car.preset("motor", {"primary_kz": 1.3e6, "carbody_mass": 44e3})
     path = car.to_file(tmp_path / "my-motor-car.toml")
-    back = vehicle.Car.from_file(path)
+    back = car_model.Car.from_file(path)
     assert back.label == "my-motor-car" and back.overrides == ()
     assert back.parameters() == car.parameters()
     assert back.static_wheel_load == car.static_wheel_load
     runs = [vehicle.simulate(c, length=20.0, output_rate=250.0) for c in (car, back)]
     assert np.array_equal(runs[0].normal_force, runs[1].normal_force)
     assert np.array_equal(runs[0].coordinates, runs[1].coordinates)
-    assert vehicle.Car.load(path) == back
-    assert vehicle.Car.load("unpowered") == vehicle.Car.preset("unpowered")
+    assert car_model.Car.load(path) == back
+    assert car_model.Car.load("unpowered") == car_model.Car.preset("unpowered")
 
 
 def _write(tmp_path: Path, text: str) -> Path:
@@ -100,11 +100,11 @@ def _write(tmp_path: Path, text: str) -> Path:
 def test_bad_car_files_name_the_file_entry_and_field(
     tmp_path: Path, old: str, new: str, entry: str, field: str, message: str
 ) -> None:
-    text = vehicle.Car.preset("motor").text
+    text = car_model.Car.preset("motor").text
     assert old in text
     path = _write(tmp_path, text.replace(old, new, 1))
     with pytest.raises(CarFileError, match=message) as info:
-        vehicle.Car.from_file(path)
+        car_model.Car.from_file(path)
     e = info.value
     assert (e.file, e.entry, e.field) == (str(path), entry, field)
     assert str(path) in str(e) and entry in str(e)
@@ -112,21 +112,21 @@ def test_bad_car_files_name_the_file_entry_and_field(
 
 def test_unreadable_files_and_bad_overrides(tmp_path: Path) -> None:
     with pytest.raises(CarFileError, match="cannot read") as info:
-        vehicle.Car.from_file(tmp_path / "missing.toml")
+        car_model.Car.from_file(tmp_path / "missing.toml")
     assert info.value.entry == "document"
     with pytest.raises(CarFileError, match="not valid TOML"):
-        vehicle.Car.from_file(_write(tmp_path, "format = 1\nname = [\n"))
+        car_model.Car.from_file(_write(tmp_path, "format = 1\nname = [\n"))
     with pytest.raises(CarFileError, match="unknown parameter"):
-        vehicle.Car.preset("unpowered", {"motor_mass": 600.0})
+        car_model.Car.preset("unpowered", {"motor_mass": 600.0})
     with pytest.raises(CarFileError, match="> 0") as info:
-        vehicle.Car.preset("unpowered", {"wheel_radius": float("nan")})
+        car_model.Car.preset("unpowered", {"wheel_radius": float("nan")})
     assert info.value.entry == 'parameter "wheel_radius"'
     with pytest.raises(InvalidArgumentError, match="must be a number"):
-        vehicle.Car.preset("unpowered", {"wheel_radius": "big"})  # type: ignore[dict-item]
+        car_model.Car.preset("unpowered", {"wheel_radius": "big"})  # type: ignore[dict-item]
 
 
 def test_a_car_file_runs_in_the_cycle(tmp_path: Path) -> None:
-    path = vehicle.Car.preset("unpowered", {"primary_kz": 1.3e6}).to_file(tmp_path / "mine.toml")
+    path = car_model.Car.preset("unpowered", {"primary_kz": 1.3e6}).to_file(tmp_path / "mine.toml")
     cfg = config.Cycle(
         cars=(str(path),), total_distance=1500e3, numerics=config.Numerics(case_length=300.0)
     )
@@ -142,7 +142,7 @@ MANCHESTER = Path(__file__).parent.parent / "examples" / "cars" / "manchester-ve
 
 
 def test_the_manchester_vehicle_of_another_topology_runs_a_curve() -> None:
-    car = vehicle.Car.from_file(MANCHESTER)
+    car = car_model.Car.from_file(MANCHESTER)
     assert (car.dof, car.drives, car.body_kinds.count("axle_box")) == (42, 0, 0)
     # 44,482 kg over 8 wheels: the benchmark's masses (its source S1).
     assert car.static_wheel_load == pytest.approx(44_482 * 9.81 / 8, rel=1e-12)

@@ -315,7 +315,7 @@ def test_the_irregularity_level_gives_the_papers_tangent_creep_forces():
     # fitted to the first (largest force on any wheel over 2 km, its seed): this checks
     # the fit holds (5 %); the motor car's, on the same statistic, is the check of the
     # dynamics (within 15 %; measured 14.0 kN, +6 %).
-    from railwear import irregularities, profiles, track, vehicle
+    from railwear import car_model, irregularities, profiles, track, vehicle
 
     cfg = config.Cycle()
     irr = irregularities.generate_irregularities(
@@ -323,7 +323,7 @@ def test_the_irregularity_level_gives_the_papers_tangent_creep_forces():
     )
     largest = {}
     for car in ("unpowered", "motor"):
-        model = vehicle.Car.preset(car)
+        model = car_model.Car.preset(car)
         r = vehicle.simulate(
             model,
             track.TrackCase.tangent(2000.0),
@@ -471,7 +471,7 @@ def test_a_measured_geometry_is_the_track_it_records(tmp_path):
     # The R 7000 m case recorded on the run's 0.5 m grid and read without the low-pass:
     # the car meets the same curvature and cant (to the rounding of the cant angle's
     # sine and arcsine), so the run is the same to rounding.
-    from railwear import measured, profiles, vehicle
+    from railwear import car_model, measured, profiles
 
     cfg = config.Cycle(
         cars=("unpowered",), total_distance=1500e3, numerics=config.Numerics(case_length=200.0)
@@ -483,7 +483,7 @@ def test_a_measured_geometry_is_the_track_it_records(tmp_path):
         "rec", s, g.kappa, -track.RAIL_SPACING * np.sin(g.phi), cutoff=0.0
     )
     wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.track.rail_profile)
-    car = vehicle.Car.preset("unpowered")
+    car = car_model.Car.preset("unpowered")
     a = cycle.simulate_case(cfg, car, design, wheel, rail)
     b = cycle.simulate_case(cfg, car, m, wheel, rail)
     np.testing.assert_allclose(b.normal_force, a.normal_force, rtol=1e-9, atol=1e-6)

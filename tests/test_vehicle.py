@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from railwear import config, irregularities, track, vehicle
+from railwear import car_model, config, irregularities, track, vehicle
 from railwear.errors import InvalidArgumentError, SimulationError
 
-CAR = vehicle.Car.preset("unpowered")
+CAR = car_model.Car.preset("unpowered")
 V300 = 300 / 3.6
 
 
@@ -85,7 +85,7 @@ def test_bad_input_is_refused():
         vehicle.simulate(CAR, length=10.0, speed=-1.0)
     assert info.value.argument == "speed"
     with pytest.raises(InvalidArgumentError):
-        vehicle.Car.preset("tram")
+        car_model.Car.preset("tram")
     with pytest.raises(InvalidArgumentError) as info:
         vehicle.simulate(CAR)
     assert info.value.argument == "length"
@@ -100,7 +100,7 @@ def test_unstable_integration_is_a_simulation_error():
     assert info.value.time is not None
 
 
-MOTOR = vehicle.Car.preset("motor")
+MOTOR = car_model.Car.preset("motor")
 
 
 @pytest.fixture(scope="module")
@@ -221,7 +221,7 @@ def test_tightest_paper_curve_with_irregularities(kind):
     irr = irregularities.generate_irregularities(
         irregularities.german_high_speed("low"), 2000.0, seed=2
     )
-    car = vehicle.Car.preset(kind)
+    car = car_model.Car.preset(kind)
     r = vehicle.simulate(car, case.shortened(600.0), irregularities=irr, output_rate=200)
     curve = r.position > case.shortened(600.0).length - 150.0
     q = r.track_fz.sum(axis=2)[curve].mean(axis=0)
@@ -242,7 +242,7 @@ def test_flange_climbing_stops_the_run_naming_time_and_place():
 
 
 def test_a_changed_parameter_changes_the_car_and_bad_ones_are_named():
-    heavier = vehicle.Car.preset("unpowered", {"carbody_mass": 45_862.5})
+    heavier = car_model.Car.preset("unpowered", {"carbody_mass": 45_862.5})
     extra = 2000.0 * 9.81 / 8  # the preset's g (m/s**2)
     assert heavier.static_wheel_load - CAR.static_wheel_load == pytest.approx(extra, rel=1e-9)
     assert heavier.parameters()["carbody_mass"] == 45_862.5
@@ -258,7 +258,7 @@ def test_a_changed_parameter_changes_the_car_and_bad_ones_are_named():
         ({"primary_ky": float("nan")}, "primary_ky"),
     ]:
         with pytest.raises(InvalidArgumentError) as info:
-            vehicle.Car.preset("motor", bad)
+            car_model.Car.preset("motor", bad)
         assert info.value.argument == name
 
 
@@ -267,7 +267,7 @@ def test_a_remembered_contact_table_is_the_one_of_its_profiles():
     # step runs every case on one pair): switching pairs must switch tables.
     from railwear import profiles
 
-    car = vehicle.Car.preset("unpowered")
+    car = car_model.Car.preset("unpowered")
     runs = [
         vehicle.simulate(car, length=40.0, wheel_profile=profiles.load(name))
         for name in ("S1002", "LMA", "S1002")
@@ -277,7 +277,7 @@ def test_a_remembered_contact_table_is_the_one_of_its_profiles():
 
 
 def test_the_default_step_is_the_cars_and_divides_the_sampling_interval():
-    assert MOTOR.time_step == vehicle.DRIVEN_DT and CAR.time_step == vehicle.DEFAULT_DT
+    assert MOTOR.time_step == car_model.DRIVEN_DT and CAR.time_step == car_model.DEFAULT_DT
     assert MOTOR.drives == 4 and CAR.drives == 0
     r = vehicle.simulate(CAR, length=20.0, output_rate=200.0)
     # 6.7e-4 s does not divide 5 ms: the longest step below it that does, 5 ms / 8.
@@ -288,13 +288,13 @@ def test_the_default_step_is_the_cars_and_divides_the_sampling_interval():
 def test_a_default_step_that_diverges_runs_again_at_half_the_step():
     # A 40 kg rail mass puts the rail on the Hertz contact near 860 Hz: omega dt = 3.6 at
     # the default step (RK4's limit 2.8), 1.8 at half of it.
-    light = vehicle.Car.preset("unpowered", {"track_mass": 40.0})
+    light = car_model.Car.preset("unpowered", {"track_mass": 40.0})
     with pytest.warns(RuntimeWarning, match="running again at"):
         r = vehicle.simulate(light, length=30.0)
-    assert r.time_step == pytest.approx(vehicle.DEFAULT_DT / 2)
+    assert r.time_step == pytest.approx(car_model.DEFAULT_DT / 2)
     assert np.all(np.isfinite(r.normal_force)) and r.position[-1] >= 29.9
     with pytest.raises(SimulationError):
-        vehicle.simulate(light, length=30.0, dt=vehicle.DEFAULT_DT)
+        vehicle.simulate(light, length=30.0, dt=car_model.DEFAULT_DT)
 
 
 def test_the_unpowered_cars_default_step_gives_the_run_statistics_of_1e_4_s(monkeypatch):
@@ -307,7 +307,7 @@ def test_the_unpowered_cars_default_step_gives_the_run_statistics_of_1e_4_s(monk
     case = next(c for c in cfg.cases() if c.name == "R7000")
     wheel, rail = profiles.load(cfg.wheel_profile), profiles.load(cfg.track.rail_profile)
     default = cycle.simulate_case(cfg, CAR, case, wheel, rail)
-    assert default.time_step == vehicle.DEFAULT_DT
+    assert default.time_step == car_model.DEFAULT_DT
     monkeypatch.setattr(vehicle, "simulate", functools.partial(vehicle.simulate, dt=1e-4))
     fine = cycle.simulate_case(cfg, CAR, case, wheel, rail)
 

@@ -23,6 +23,7 @@ import numpy.typing as npt
 
 from railwear import (
     _cli,
+    car_model,
     contact,
     cycle_plots,
     gear,
@@ -189,7 +190,7 @@ def _main(argv: list[str] | None) -> int:
         description="railwear car show CAR: a summary of the car (bodies, elements, degrees "
         "of freedom, wheel load, drives, parameters with units and sources) and a sketch "
         "of its topology (PNG). railwear car write CAR FILE: the car as a car file to edit. "
-        f"CAR is a built-in car ({', '.join(vehicle.PRESETS)}) or a car file (.toml).",
+        f"CAR is a built-in car ({', '.join(car_model.PRESETS)}) or a car file (.toml).",
     )
     car_sub = car.add_subparsers(dest="car_command", metavar="{show,write}", required=True)
     show = car_sub.add_parser("show", help="summary and sketch of a car")
@@ -242,7 +243,7 @@ def _main(argv: list[str] | None) -> int:
 
 def _car(args: argparse.Namespace) -> int:
     """Run ``railwear car show|write``."""
-    car = vehicle.Car.load(args.car)
+    car = car_model.Car.load(args.car)
     if args.car_command == "write":
         if args.file.suffix != ".toml":
             raise RailwearError(f"{args.file}: a car file ends in .toml")
@@ -493,7 +494,7 @@ def _vehicle_demo(out: Path) -> None:
     )
     runs = {}
     for kind in ("motor", "unpowered"):
-        car = vehicle.Car.preset(kind)
+        car = car_model.Car.preset(kind)
         r = vehicle.simulate(car, case, irregularities=irr)
         late = r.position > case.length - 300.0
         fx = r.fx[late][:, :, 0].mean()

@@ -27,7 +27,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, cast
 
-from railwear import geometry, irregularity_records, vehicle, wear
+from railwear import car_model, geometry, irregularity_records, vehicle, wear
 from railwear.errors import InvalidArgumentError
 from railwear.irregularities import (
     Irregularities,
@@ -241,12 +241,12 @@ class Cycle:
         format in :mod:`railwear.line_files`).
     cars
         Cars to wear: preset names (``"motor"``, ``"unpowered"``) or car file paths
-        (``.toml``, :meth:`railwear.vehicle.Car.from_file`); each is the car's key in the
+        (``.toml``, :meth:`railwear.car_model.Car.from_file`); each is the car's key in the
         results.
     car_parameters
         Per car, parameters of its car file changed from their values there, e.g.
         ``{"motor": {"yaw_damper_c1": 1.2e6}}`` (names, units and sources:
-        :meth:`railwear.vehicle.Car.parameter_table`).
+        :meth:`railwear.car_model.Car.parameter_table`).
     wheel_profile
         The new wheel profile: a built-in name or a profile file. Default: the paper's
         LMA wheel; ``"S1002"`` is the European alternative (designed for 1360 mm flange
@@ -520,7 +520,7 @@ class Cycle:
             )
         for c in self.cars:
             try:
-                vehicle.Car.load(c)
+                car_model.Car.load(c)
             except InvalidArgumentError as exc:
                 raise InvalidArgumentError(f"`cars`: {exc}", argument="cars") from exc
         if not isinstance(self.car_parameters, Mapping):
@@ -540,7 +540,7 @@ class Cycle:
                     argument="car_parameters",
                 )
             try:
-                vehicle.Car.load(car, overrides)
+                car_model.Car.load(car, overrides)
             except InvalidArgumentError as exc:
                 raise InvalidArgumentError(
                     f"`car_parameters` of the {car} car: {exc}", argument="car_parameters"

@@ -31,7 +31,7 @@ from typing import Any, cast
 import numpy as np
 import numpy.typing as npt
 
-from railwear import profiles, vehicle, wear
+from railwear import car_model, profiles, vehicle, wear
 from railwear.config import Cycle
 from railwear.errors import InvalidArgumentError, ProfileError, RailwearError, WorkerError
 from railwear.line import Case, Line, case_data, case_from_data
@@ -60,7 +60,7 @@ MIN_STEP = 10e3
 
 def simulate_case(
     cfg: Cycle,
-    car: vehicle.Car,
+    car: car_model.Car,
     case: Case,
     wheel: Profile,
     rail: Profile,
@@ -92,7 +92,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
     and out is plain data.
     """
     cfg = Cycle.from_dict(cast(dict[str, Any], task["config"]))
-    car = vehicle.Car.load(str(task["car"]), cfg.car_parameters.get(str(task["car"])))
+    car = car_model.Car.load(str(task["car"]), cfg.car_parameters.get(str(task["car"])))
     case = case_from_data(cast(dict[str, object], task["case"]))
     wheel = Profile(np.asarray(task["wheel_y"]), np.asarray(task["wheel_z"]), "wheel", "worn")
     rail = Profile(

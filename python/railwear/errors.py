@@ -117,7 +117,7 @@ class InputFileError(InvalidArgumentError):
 
 
 class CarFileError(InputFileError):
-    """A car file (:meth:`railwear.vehicle.Car.from_file`) is invalid.
+    """A car file (:meth:`railwear.car_model.Car.from_file`) is invalid.
 
     The message names the file, the entry and the field, e.g. ``my-car.toml: element
     "primary spring 1 left", field `k[2]`: `carbody_mass` is in kg, the field takes N/m``.

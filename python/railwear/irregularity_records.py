@@ -74,7 +74,7 @@ FloatArray = npt.NDArray[np.float64]
 IRREGULARITY_LIMIT = 0.1
 #: Length of record a run needs beyond the end of its case, and the padding laid before
 #: and after a record by :func:`covering`, m: a run's car reaches its lead
-#: (:attr:`railwear.vehicle.Car.lead`, 11 m for the presets, 11.78 m for the Manchester
+#: (:attr:`railwear.car_model.Car.lead`, 11 m for the presets, 11.78 m for the Manchester
 #: vehicle) past the case's end and
 #: samples the irregularities 22 m beyond both ends (20 m of geometry, 2 m of spline).
 RUN_MARGIN = 25.0

@@ -21,9 +21,9 @@ import numpy.typing as npt  # noqa: E402
 if TYPE_CHECKING:
     from collections.abc import Mapping
 
+    from railwear.car_model import Car
     from railwear.irregularities import IrregularitySpectrum
     from railwear.irregularity_records import SpectrumEstimate
-    from railwear.vehicle import Car
 
 __all__ = [
     "car_layout",
@@ -258,7 +258,7 @@ def car_layout(car: Car, path: Path) -> Path:
     Parameters
     ----------
     car
-        The car (:class:`railwear.vehicle.Car`).
+        The car (:class:`railwear.car_model.Car`).
     path
         PNG file to write.
 

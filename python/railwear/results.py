@@ -30,7 +30,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.io import netcdf_file
 
-from railwear import vehicle, wear
+from railwear import car_model, wear
 from railwear._core import __version__
 from railwear.config import FIELD_WEAR_SCALE, Cycle
 from railwear.errors import InvalidArgumentError
@@ -230,7 +230,7 @@ def write(result: CycleResult, path: str | Path) -> Path:
         f.configuration = json.dumps(cfg.to_dict())
         # Every number of each car's preset as run (defaults and the cycle's overrides).
         f.car_parameters = json.dumps(
-            {c: vehicle.Car.load(c, cfg.car_parameters.get(c)).parameters() for c in cars}
+            {c: car_model.Car.load(c, cfg.car_parameters.get(c)).parameters() for c in cars}
         )
         f.stopped = result.status
         f.createDimension("step", n_step)

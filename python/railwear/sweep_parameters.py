@@ -29,7 +29,7 @@ from typing import Any, Literal, cast
 import numpy as np
 import numpy.typing as npt
 
-from railwear import profiles, vehicle
+from railwear import car_model, profiles
 from railwear.config import FLAT_FIELDS, GROUPS, Cycle
 from railwear.errors import InvalidArgumentError, ProfileError, SpecError
 from railwear.profiles import Profile
@@ -78,7 +78,7 @@ _FIELDS = tuple(_HINTS)
 @functools.cache
 def _preset_parameters() -> dict[str, tuple[str, ...]]:
     """Return the parameter names of each built-in car's file."""
-    return {c: tuple(vehicle.Car.preset(c).parameters()) for c in vehicle.PRESETS}
+    return {c: tuple(car_model.Car.preset(c).parameters()) for c in car_model.PRESETS}
 
 
 def _car_parameter_names() -> tuple[str, ...]:
@@ -498,11 +498,11 @@ def check_car_value(path: str, name: str, value: float, car: str = "car") -> Non
         Naming ``path``: the value is out of the parameter's range.
 
     """
-    cars = cars_with_parameter(name, vehicle.PRESETS) if car == "car" else (car,)
+    cars = cars_with_parameter(name, car_model.PRESETS) if car == "car" else (car,)
     try:
         for c in cars:
-            if c in vehicle.PRESETS:
-                vehicle.Car.preset(c, {name: value})
+            if c in car_model.PRESETS:
+                car_model.Car.preset(c, {name: value})
     except InvalidArgumentError as exc:
         raise spec_error(path, str(exc)) from exc
 
@@ -640,7 +640,7 @@ def classify_key(path: str, parts: Sequence[str], where: str) -> Parameter:
             raise spec_error(
                 path,
                 f"unknown parameter{hint}; the car parameters are listed by "
-                "railwear.vehicle.Car.preset(name).parameter_table()",
+                "railwear.car_model.Car.preset(name).parameter_table()",
             )
         return Parameter(".".join(parts), "car", name, car)
     if len(parts) == 1:

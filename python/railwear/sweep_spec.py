@@ -63,7 +63,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, cast
 
-from railwear import vehicle
+from railwear import car_model
 from railwear.config import Cycle
 from railwear.errors import InvalidArgumentError, SpecError
 from railwear.profiles import Profile
@@ -504,8 +504,8 @@ def _parse_monte_carlo(table: Mapping[str, Any], base: Cycle) -> MonteCarlo:
                 raise spec_error(path, f"sample {k} is not finite ({v}){fix}")
             if p.kind == "car":
                 try:
-                    for car in cars_with_parameter(p.name, vehicle.PRESETS):
-                        vehicle.Car.preset(car, {p.name: float(v)})
+                    for car in cars_with_parameter(p.name, car_model.PRESETS):
+                        car_model.Car.preset(car, {p.name: float(v)})
                 except InvalidArgumentError as exc:
                     raise spec_error(
                         path, f"sample {k} = {v:g} is out of range ({exc}){fix}"
