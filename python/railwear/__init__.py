@@ -14,7 +14,7 @@ cycle runs: :class:`Cycle` of line, cars, :class:`Track`, :class:`WearModel`,
 file), ``results`` (:class:`CycleResult`, the NetCDF file), ``plots`` (single stages'
 figures) and ``cycle_plots`` follow; ``calibrate`` fits the wear scale to
 ``wear_measurements``; sweeps run the cycle many times (``sweep`` with ``sweep_spec``,
-``sweep_parameters``, ``sweep_backends``, ``sweep_store``, ``sweep_report``,
+``sweep_parameters``, ``sweep_checks``, ``sweep_backends``, ``sweep_store``, ``sweep_report``,
 ``sweep_plots``).
 """
 

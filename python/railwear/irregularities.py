@@ -1,3 +1,4 @@
+# Over 600 lines, one concept: the irregularity spectra and the series generated from them.
 """Track irregularities: their spectra, and random series drawn from them.
 
 :class:`IrregularitySpectrum` (German high-speed spectra, the Chinese ballastless

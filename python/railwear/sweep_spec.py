@@ -1,3 +1,4 @@
+# Over 600 lines, one concept: a sweep spec read and expanded into its runs.
 """Sweep specifications: a base cycle, varied parameters, seeds and Monte Carlo samples.
 
 A sweep is written in TOML (read with the standard library's :mod:`tomllib`)::
@@ -67,6 +68,22 @@ from railwear import car_model
 from railwear.config import Cycle
 from railwear.errors import InvalidArgumentError, SpecError
 from railwear.profiles import Profile
+from railwear.sweep_checks import (
+    check_car_value,
+    check_table,
+    classify_key,
+    convert_value,
+    did_you_mean,
+    flatten_table,
+    is_float_hint,
+    message_text,
+    parameters_overlap,
+    parse_distribution,
+    profile_value,
+    spec_error,
+    type_name,
+    values_text,
+)
 from railwear.sweep_parameters import (
     PROFILE_FIELDS,
     Distribution,
@@ -74,22 +91,8 @@ from railwear.sweep_parameters import (
     Parameter,
     Run,
     cars_with_parameter,
-    check_car_value,
-    check_table,
-    classify_key,
-    convert_value,
-    did_you_mean,
-    flatten_table,
     identity,
-    is_float_hint,
-    message_text,
-    parameters_overlap,
-    parse_distribution,
-    profile_value,
     run_id,
-    spec_error,
-    type_name,
-    values_text,
 )
 
 __all__ = ["PRESETS", "SWEEP_KEYS", "TABLES", "SweepSpec", "load_spec"]

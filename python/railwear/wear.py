@@ -1,3 +1,4 @@
+# Over 600 lines, one concept: the wear law applied to patches and accumulated on a profile.
 """Wheel wear: the wear of each contact patch and its accumulation on the wheel profile.
 
 The kernels run in Rust (``railwear_contact::wear``), the batch in parallel without the
