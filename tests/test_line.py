@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from railwear import config, irregularities, irregularity_records, line, measured, track
 from railwear.errors import InputFileError, InvalidArgumentError
 from railwear.line import Curve, Line, MeasuredSection
+from railwear.line_files import read_line
 
 EXAMPLES = Path(__file__).parent.parent / "examples"
 
@@ -63,7 +64,7 @@ share = 0.05
 
 
 def test_a_toml_line_is_sized_by_the_papers_rule(tmp_path):
-    ln = Line.read(write(tmp_path, "l.toml", TWO_CURVES))
+    ln = read_line(write(tmp_path, "l.toml", TWO_CURVES))
     a, b = ln.cases()
     lead = (0.8 * 5000 - 300 - 250) / 2  # the tangent share less the transitions, halved
     assert a.tangent_length == pytest.approx(lead) and b.tangent_length == pytest.approx(lead)
@@ -76,7 +77,7 @@ def test_a_toml_line_is_sized_by_the_papers_rule(tmp_path):
 
 def test_default_hands_alternate_left_first_over_the_curves_without_one(tmp_path):
     text = TWO_CURVES.replace('hand = "right"\n', "")
-    a, b = Line.read(write(tmp_path, "l.toml", text)).cases()
+    a, b = read_line(write(tmp_path, "l.toml", text)).cases()
     assert (a.direction, b.direction) == (1, -1)
 
 
@@ -84,15 +85,15 @@ def test_given_lengths_replace_the_rule(tmp_path):
     text = TWO_CURVES.replace(
         "share = 0.05\n", "share = 0.05\ncurve_length = 80.0\nlead_in = 50.0\n"
     )
-    a, b = Line.read(write(tmp_path, "l.toml", text)).cases()
+    a, b = read_line(write(tmp_path, "l.toml", text)).cases()
     assert b.curve_length == 80.0 and b.tangent_length == 50.0
     # The curve without a lead-in takes what the tangent share leaves.
     assert a.tangent_length == pytest.approx(0.8 * 5000 - 300 - 250 - 50)
 
 
 def test_the_example_line_reads_the_same_from_toml_and_csv():
-    a = Line.read(EXAMPLES / "line-example.toml")
-    b = Line.read(EXAMPLES / "line-example.csv")
+    a = read_line(EXAMPLES / "line-example.toml")
+    b = read_line(EXAMPLES / "line-example.csv")
     assert a.cases() == b.cases()
     assert a.tangent_share == b.tangent_share == pytest.approx(0.78)
     assert [c.direction for c in a.cases()] == [1, -1, 1]
@@ -165,7 +166,7 @@ def geometry_csv(path, case, step=0.5):
 
 def test_a_measured_geometry_csv_is_a_line_of_one_record(tmp_path):
     design = track.paper_cases()[1].shortened(700.0)
-    ln = Line.read(geometry_csv(tmp_path / "rec.csv", design))
+    ln = read_line(geometry_csv(tmp_path / "rec.csv", design))
     (case,) = ln.cases()
     assert isinstance(case, measured.MeasuredCase)
     assert ln.tangent_share == 0 and ln.shares == (1.0,) and case.share == 1.0
@@ -179,7 +180,7 @@ def test_a_toml_line_can_hold_a_measured_stretch(tmp_path):
     text = TWO_CURVES.replace("share = 0.8", "share = 0.7") + (
         '[[measured]]\nfile = "stretch.csv"\nshare = 0.1\nname = "curve 12"\n'
     )
-    ln = Line.read(write(tmp_path, "l.toml", text))
+    ln = read_line(write(tmp_path, "l.toml", text))
     cases = ln.cases()
     assert [c.name for c in cases] == ["R4000", "R6000", "curve 12"]
     assert ln.shares == (0.15, 0.05, 0.1)
@@ -196,7 +197,7 @@ def test_a_tangent_only_line_runs_one_tangent_case():
 
 
 def test_cases_go_to_a_worker_as_plain_data_and_back(tmp_path):
-    m = Line.read(geometry_csv(tmp_path / "rec.csv", track.paper_cases()[2])).cases()[0]
+    m = read_line(geometry_csv(tmp_path / "rec.csv", track.paper_cases()[2])).cases()[0]
     for case in (track.paper_cases()[0], m):
         back = line.case_from_data(line.case_data(case))
         g1, g2 = case.sample(np.linspace(-5, case.length + 5, 301)), None
@@ -248,7 +249,7 @@ CURVE = "[[curve]]\nradius = 4000.0\ncant = 0.15\ntransition = 300.0\nshare = 0.
 def test_a_bad_toml_line_is_refused_naming_the_file_and_key(tmp_path, text, key, words):
     p = write(tmp_path, "bad.toml", text)
     with pytest.raises(InputFileError, match=words) as e:
-        Line.read(p)
+        read_line(p)
     assert e.value.path == str(p) and e.value.column == key
     assert str(e.value).startswith(str(p) + (f", key {key}:" if key else ":"))
 
@@ -288,7 +289,7 @@ def test_a_bad_csv_line_is_refused_naming_the_file_row_and_column(
 ):
     p = write(tmp_path, "bad.csv", "# a comment line\n" + text)
     with pytest.raises(InputFileError, match=words) as e:
-        Line.read(p)
+        read_line(p)
     err = e.value
     assert err.path == str(p)
     # Rows are lines of the file: the comment is line 1, the header line 2.
@@ -302,17 +303,17 @@ def test_a_bad_csv_line_is_refused_naming_the_file_row_and_column(
 
 def test_a_line_file_of_another_kind_or_missing_is_refused(tmp_path):
     with pytest.raises(InputFileError, match=r"\.toml or \.csv"):
-        Line.read(write(tmp_path, "l.json", "{}"))
+        read_line(write(tmp_path, "l.json", "{}"))
     with pytest.raises(InputFileError, match="cannot be read") as e:
-        Line.read(tmp_path / "none.toml")
+        read_line(tmp_path / "none.toml")
     assert e.value.path == str(tmp_path / "none.toml")
 
 
 def test_units_in_the_header_convert_to_si(tmp_path):
-    a = Line.read(write(tmp_path, "a.csv", HEAD + ROWS))
+    a = read_line(write(tmp_path, "a.csv", HEAD + ROWS))
     km = "name,radius [km],cant [m],transition [km],share [-],hand\n"
     rows = "tangent,inf,,,0.75,\nR4000,4,0.12,0.3,0.15,right\n,6,0.1,0.25,0.1,\n"
-    b = Line.read(write(tmp_path, "b.csv", km + rows))
+    b = read_line(write(tmp_path, "b.csv", km + rows))
     assert a.cases() == b.cases()
 
 
@@ -345,7 +346,7 @@ def test_the_example_record_runs_with_the_example_line_and_the_papers():
 def test_the_docs_worked_example_reads_as_a_line(tmp_path, doc):
     doc = (Path(__file__).parent.parent / doc).read_text()
     block = next(b for b in doc.split("```toml\n")[1:] if "[tangent]" in b).split("```", 1)[0]
-    ln = Line.read(write(tmp_path, "doc.toml", block))
+    ln = read_line(write(tmp_path, "doc.toml", block))
     assert [c.name for c in ln.cases()] == ["R5500", "R8000", "R11000"]
     csv_block = doc.split("```\nname,radius", 1)[1].split("```", 1)[0]
     example = (EXAMPLES / "line-example.csv").read_text()

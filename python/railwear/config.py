@@ -37,6 +37,7 @@ from railwear.irregularities import (
     german_high_speed,
 )
 from railwear.line import Case, Line
+from railwear.line_files import read_line
 
 __all__ = [
     "FIELD_WEAR_SCALE",
@@ -237,7 +238,7 @@ class Cycle:
     ----------
     line
         The line: None or ``"paper"`` for the paper's Table 1 (:meth:`Line.paper`), or a
-        line file, TOML or CSV, or a measured geometry record (:meth:`Line.read`; the
+        line file, TOML or CSV, or a measured geometry record (:func:`read_line`; the
         format in :mod:`railwear.line_files`).
     cars
         Cars to wear: preset names (``"motor"``, ``"unpowered"``) or car file paths
@@ -388,7 +389,7 @@ class Cycle:
 
     def line_data(self) -> Line:
         """Return the line (the paper's Table 1 for None or ``"paper"``)."""
-        return Line.paper() if self.line in (None, "paper") else Line.read(self.line)
+        return Line.paper() if self.line in (None, "paper") else read_line(self.line)
 
     def cases(self) -> tuple[Case, ...]:
         """Return the line's cases, shortened to ``numerics.case_length`` when set.

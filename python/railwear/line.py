@@ -5,7 +5,7 @@ design curve (:class:`Curve`: radius, cant, transition, share, hand) or a measur
 stretch (:class:`MeasuredSection`, a :class:`railwear.measured.MeasuredCase` with its
 share). It makes the track cases the runs simulate (:meth:`Line.cases`) and combines
 their wear into the line's (:meth:`Line.rate`). :meth:`Line.paper` is the paper's
-Table 1; :meth:`Line.read` reads a line a user writes.
+Table 1; :func:`railwear.line_files.read_line` reads a line a user writes.
 
 The paper's rule, generalised (:func:`railwear.track.paper_cases` for Table 1): a design
 curve's case is a lead-in tangent, its transition and its circular curve of ``share *
@@ -18,8 +18,7 @@ curves' lead-ins. The line's wear per metre is ::
 the tangent rate of each case with a lead-in averaged, each section's transition and
 curve (or a measured section's whole record) weighted by its share.
 
-The files a user writes (TOML or CSV) are read by :mod:`railwear.line_files`
-(:meth:`Line.read`).
+The files a user writes (TOML or CSV) are read by :mod:`railwear.line_files`.
 """
 
 from __future__ import annotations
@@ -264,30 +263,6 @@ class Line:
         """
         case = read_geometry(path, cutoff=cutoff, share=1.0)
         return cls(0.0, (MeasuredSection(case, 1.0),), name=case.name, source=str(path))
-
-    @classmethod
-    def read(cls, path: str | os.PathLike[str]) -> Line:
-        """Read a line file: TOML, a CSV of curves, or a CSV measured geometry record.
-
-        Parameters
-        ----------
-        path
-            ``.toml`` or ``.csv`` (see :mod:`railwear.line_files`).
-
-        Returns
-        -------
-        Line
-
-        Raises
-        ------
-        InputFileError
-            Naming the file and the row and column or key.
-
-        """
-        # The readers build Lines: imported here, when a file is read.
-        from railwear.line_files import read_line
-
-        return read_line(path)
 
     # -- cases and rate ---------------------------------------------------------------
 

@@ -90,10 +90,23 @@ _CSV_COLUMNS = (
 
 
 def read_line(path: str | os.PathLike[str]) -> Line:
-    """Read a line file: what :meth:`railwear.line.Line.read` calls (see it).
+    """Read a line file: TOML, a CSV of curves, or a CSV measured geometry record.
 
-    A ``.toml`` or ``.csv`` line file (see the module notes), or a CSV measured geometry
-    record (a ``distance`` column).
+    Parameters
+    ----------
+    path
+        ``.toml`` or ``.csv`` (see the module notes); a CSV with a ``distance`` column is
+        a measured geometry record (:meth:`railwear.line.Line.measured`).
+
+    Returns
+    -------
+    Line
+
+    Raises
+    ------
+    InputFileError
+        Naming the file and the row and column or key.
+
     """
     p = str(path)
     suffix = Path(p).suffix.lower()
