@@ -21,7 +21,19 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from railwear import _cli, contact, gear, geometry, irregularities, plots, profiles, track, vehicle
+from railwear import (
+    _cli,
+    car_model,
+    contact,
+    cycle_plots,
+    gear,
+    geometry,
+    irregularities,
+    plots,
+    profiles,
+    track,
+    vehicle,
+)
 from railwear.errors import RailwearError
 from railwear.materials import DRY_FRICTION, STEEL_POISSON, STEEL_SHEAR_MODULUS
 
@@ -178,7 +190,7 @@ def _main(argv: list[str] | None) -> int:
         description="railwear car show CAR: a summary of the car (bodies, elements, degrees "
         "of freedom, wheel load, drives, parameters with units and sources) and a sketch "
         "of its topology (PNG). railwear car write CAR FILE: the car as a car file to edit. "
-        f"CAR is a built-in car ({', '.join(vehicle.PRESETS)}) or a car file (.toml).",
+        f"CAR is a built-in car ({', '.join(car_model.PRESETS)}) or a car file (.toml).",
     )
     car_sub = car.add_subparsers(dest="car_command", metavar="{show,write}", required=True)
     show = car_sub.add_parser("show", help="summary and sketch of a car")
@@ -231,7 +243,7 @@ def _main(argv: list[str] | None) -> int:
 
 def _car(args: argparse.Namespace) -> int:
     """Run ``railwear car show|write``."""
-    car = vehicle.Car.load(args.car)
+    car = car_model.Car.load(args.car)
     if args.car_command == "write":
         if args.file.suffix != ".toml":
             raise RailwearError(f"{args.file}: a car file ends in .toml")
@@ -444,7 +456,7 @@ def _cycle(args: argparse.Namespace) -> int:
                 "\nrailwear: interrupted before the first step ended; nothing kept", file=sys.stderr
             )
         return 130
-    for png in plots.cycle_figures(r, out, bounds):
+    for png in cycle_plots.cycle_figures(r, out, bounds):
         print(f"wrote {png}")
     summary = results.summary_markdown(r, bounds)
     (out / "summary.md").write_text(summary)
@@ -454,13 +466,13 @@ def _cycle(args: argparse.Namespace) -> int:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
-    from railwear import calibrate
+    from railwear import calibrate, wear_measurements
 
     try:
         if args.measured == "field":
-            measured = calibrate.CHINESE_EMU_FIELD
+            measured = wear_measurements.CHINESE_EMU_FIELD
         else:
-            measured = calibrate.read_measurements(args.measured)
+            measured = wear_measurements.read_measurements(args.measured)
         sim = calibrate.Simulated.from_file(args.results)
         cal = calibrate.fit(sim, measured, per_region=args.per_region, holdout=args.holdout)
     except RailwearError as exc:
@@ -482,7 +494,7 @@ def _vehicle_demo(out: Path) -> None:
     )
     runs = {}
     for kind in ("motor", "unpowered"):
-        car = vehicle.Car.preset(kind)
+        car = car_model.Car.preset(kind)
         r = vehicle.simulate(car, case, irregularities=irr)
         late = r.position > case.length - 300.0
         fx = r.fx[late][:, :, 0].mean()

@@ -28,7 +28,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, cast
 
-from railwear import geometry, irregularity_records, vehicle, wear
+from railwear import car_model, geometry, irregularity_records, vehicle, wear
 from railwear.errors import InvalidArgumentError
 from railwear.irregularities import (
     Irregularities,
@@ -38,6 +38,7 @@ from railwear.irregularities import (
     german_high_speed,
 )
 from railwear.line import Case, Line
+from railwear.line_files import read_line
 
 __all__ = [
     "FIELD_WEAR_SCALE",
@@ -51,7 +52,7 @@ __all__ = [
 ]
 
 #: The default cycle's wear scale (:attr:`WearModel.scale`): FITTED to
-#: :data:`railwear.calibrate.CHINESE_EMU_FIELD` (the mean tread wear rate of the cycle's
+#: :data:`railwear.wear_measurements.CHINESE_EMU_FIELD` (the mean tread wear rate of the cycle's
 #: two cars over 210,000 km equal to the field's 0.0325 mm per 10,000 km), not a check of
 #: anything. Found by running the default cycle and fitting again until the run reproduces
 #: the rate (the profile's evolution makes the depth grow less than in proportion to the
@@ -238,16 +239,16 @@ class Cycle:
     ----------
     line
         The line: None or ``"paper"`` for the paper's Table 1 (:meth:`Line.paper`), or a
-        line file, TOML or CSV, or a measured geometry record (:meth:`Line.read`; the
-        format in :mod:`railwear.line`).
+        line file, TOML or CSV, or a measured geometry record (:func:`read_line`; the
+        format in :mod:`railwear.line_files`).
     cars
         Cars to wear: preset names (``"motor"``, ``"unpowered"``) or car file paths
-        (``.toml``, :meth:`railwear.vehicle.Car.from_file`); each is the car's key in the
+        (``.toml``, :meth:`railwear.car_model.Car.from_file`); each is the car's key in the
         results.
     car_parameters
         Per car, parameters of its car file changed from their values there, e.g.
         ``{"motor": {"yaw_damper_c1": 1.2e6}}`` (names, units and sources:
-        :meth:`railwear.vehicle.Car.parameter_table`).
+        :meth:`railwear.car_model.Car.parameter_table`).
     wheel_profile
         The new wheel profile: a built-in name or a profile file. Default: the paper's
         LMA wheel; ``"S1002"`` is the European alternative (designed for 1360 mm flange
@@ -379,7 +380,7 @@ class Cycle:
 
     def line_data(self) -> Line:
         """Return the line (the paper's Table 1 for None or ``"paper"``)."""
-        return Line.paper() if self.line in (None, "paper") else Line.read(self.line)
+        return Line.paper() if self.line in (None, "paper") else read_line(self.line)
 
     def cases(self) -> tuple[Case, ...]:
         """Return the line's cases, shortened to ``numerics.case_length`` when set.
@@ -511,7 +512,7 @@ class Cycle:
             )
         for c in self.cars:
             try:
-                vehicle.Car.load(c)
+                car_model.Car.load(c)
             except InvalidArgumentError as exc:
                 raise InvalidArgumentError(f"`cars`: {exc}", argument="cars") from exc
         if not isinstance(self.car_parameters, Mapping):
@@ -531,7 +532,7 @@ class Cycle:
                     argument="car_parameters",
                 )
             try:
-                vehicle.Car.load(car, overrides)
+                car_model.Car.load(car, overrides)
             except InvalidArgumentError as exc:
                 raise InvalidArgumentError(
                     f"`car_parameters` of the {car} car: {exc}", argument="car_parameters"
