@@ -8,6 +8,7 @@ runs a car along a track.
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -55,6 +56,7 @@ IRREGULARITY_LEAD = 1.0
 PRESETS = ("unpowered", "motor")
 
 
+@functools.cache
 def _preset_text(name: str) -> tuple[str, str]:
     """Return the text and path of the preset car file ``name``."""
     if name not in PRESETS:
@@ -110,6 +112,33 @@ def _overrides(parameters: Mapping[str, float] | None) -> tuple[tuple[str, float
                 f"car parameter `{k}` must be a number, not {v!r}", argument="parameters"
             ) from None
     return tuple(sorted(out))
+
+
+@functools.lru_cache(maxsize=512)
+def _built(text: str, label: str, source: str, overrides: tuple[tuple[str, float], ...]) -> Car:
+    # Cars are immutable and their builds cost milliseconds (a sweep validates every run's
+    # cars): the same file text, label, source and overrides give the same car object.
+    # Failed builds raise and are not cached.
+    d = _core.car_build(text, source, dict(overrides))
+    kinds = tuple(d["body_kinds"])
+    positions = np.asarray(d["body_positions"])
+    return Car(
+        label=label,
+        name=d["name"],
+        source=source,
+        dof=int(d["dof"]),
+        bodies=tuple(d["bodies"]),
+        body_kinds=kinds,
+        elements=tuple(d["elements"]),
+        static_wheel_load=float(d["static_wheel_load"]),
+        wheel_radius=float(d["wheel_radius"]),
+        wheelset_positions=tuple(
+            float(positions[i, 0]) for i, k in enumerate(kinds) if k == "wheelset"
+        ),
+        drives=int(d["drives"]),
+        overrides=overrides,
+        text=text,
+    )
 
 
 @dataclass(frozen=True)
@@ -185,27 +214,7 @@ class Car:
             ``parameters`` is not a mapping of numbers.
 
         """
-        overrides = _overrides(parameters)
-        d = _core.car_build(str(text), str(source), dict(overrides))
-        kinds = tuple(d["body_kinds"])
-        positions = np.asarray(d["body_positions"])
-        return cls(
-            label=str(label),
-            name=d["name"],
-            source=str(source),
-            dof=int(d["dof"]),
-            bodies=tuple(d["bodies"]),
-            body_kinds=kinds,
-            elements=tuple(d["elements"]),
-            static_wheel_load=float(d["static_wheel_load"]),
-            wheel_radius=float(d["wheel_radius"]),
-            wheelset_positions=tuple(
-                float(positions[i, 0]) for i, k in enumerate(kinds) if k == "wheelset"
-            ),
-            drives=int(d["drives"]),
-            overrides=overrides,
-            text=str(text),
-        )
+        return _built(str(text), str(label), str(source), _overrides(parameters))
 
     @classmethod
     def preset(cls, kind: str, parameters: Mapping[str, float] | None = None) -> Car:

@@ -48,6 +48,9 @@ __all__ = [
 ]
 
 FloatArray = npt.NDArray[np.float64]
+#: The contact models of the contact table (see :func:`simulate`).
+ContactModel = Literal["hertz", "kik-piotrowski"]
+CONTACT_MODELS: tuple[ContactModel, ...] = ("hertz", "kik-piotrowski")
 
 #: Step of the motor car's drives inside each car step, s: 20 steps per gear-mesh period
 #: at 300 km/h (mesh frequency about 2.5 kHz; the pinion's mode on the mesh stiffness
@@ -193,6 +196,7 @@ def simulate(
     integrator: str = "rk4",
     rtol: float = 1e-6,
     atol: float = 1e-8,
+    contact_model: ContactModel = "hertz",
 ) -> VehicleResult:
     """Run ``car`` along a track case at a constant speed (Rust, GIL released).
 
@@ -238,6 +242,12 @@ def simulate(
         output; gear statistics then from the output samples).
     rtol, atol
         Tolerances of ``"dopri5"``.
+    contact_model
+        ``"hertz"``: a Hertz ellipse at each rigid contact point. ``"kik-piotrowski"``:
+        the non-Hertzian patches of the profiles' overlap
+        (:mod:`railwear.nonhertzian`) under the car's static wheel load, tabulated with
+        the contact table, each as its equivalent contact (pressure centre, tangent
+        plane, ellipse of its area and width, force-approach law through its solution).
 
     Raises
     ------
@@ -349,6 +359,7 @@ def simulate(
             str(integrator),
             scalar("rtol", rtol),
             scalar("atol", atol),
+            str(contact_model),
         )
 
     try:
