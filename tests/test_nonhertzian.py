@@ -34,8 +34,7 @@ def test_a_hertzian_gap_gives_the_hertz_solution(a_curv, log_ratio, load):
     b_curv = a_curv * math.exp(log_ratio)
     hz = contact.hertz(a_curv, b_curv, load)
     s, depth = hertzian_overlap(a_curv, b_curv, float(hz.approach), nonhertzian.DEFAULT_SAMPLES)
-    p = nonhertzian.normal_patch(s, depth, a_curv)
-    assert p is not None
+    (p,) = nonhertzian.normal_patch(s, depth, a_curv)
     assert p.normal_force == pytest.approx(load, rel=5e-3)
     assert p.max_pressure == pytest.approx(float(hz.p0), rel=5e-3)
     assert p.half_length.max() == pytest.approx(float(hz.a), rel=1e-2)
@@ -57,8 +56,7 @@ def test_the_force_grows_with_the_approach(approach, factor, skew):
         gap = 2.0 * s * s + skew * 60.0 * s**3 + 400.0 * s**4
         return nonhertzian.normal_patch(s, d - gap, 1.1)
 
-    lo, hi = solve(approach), solve(approach * factor)
-    assert lo is not None and hi is not None
+    (lo,), (hi,) = solve(approach), solve(approach * factor)
     assert hi.normal_force > lo.normal_force
     assert hi.area > lo.area
 
@@ -159,8 +157,7 @@ def test_creep_forces_have_their_limits(s1002):
 )
 def test_creep_forces_never_exceed_friction(xi, eta, phi):
     s, depth = hertzian_overlap(1.1, 0.4, 8e-5, 301)
-    p = nonhertzian.normal_patch(s, depth, 1.1)
-    assert p is not None
+    (p,) = nonhertzian.normal_patch(s, depth, 1.1)
     f = p.creep_forces(xi, eta, phi, friction=0.35)
     assert math.hypot(float(f.fx), float(f.fy)) <= 0.35 * p.normal_force * (1 + 1e-9)
 
@@ -178,7 +175,7 @@ def test_bad_input_is_refused_by_name(s1002):
         nonhertzian.normal_patch(s, depth + 1.0, 1.0)
     with pytest.raises(InvalidArgumentError, match="equal steps"):
         nonhertzian.normal_patch(s**3, depth, 1.0)
-    assert nonhertzian.normal_patch(s, depth - 1.0, 1.0) is None
+    assert nonhertzian.normal_patch(s, depth - 1.0, 1.0) == ()
     with pytest.raises(InvalidArgumentError, match="vertical_force"):
         nonhertzian.patches(wheel, rail, 0.0, vertical_force=-1.0)
     with pytest.raises(InvalidArgumentError, match="exactly one"):
@@ -186,4 +183,52 @@ def test_bad_input_is_refused_by_name(s1002):
     with pytest.raises(InvalidArgumentError, match="wheel"):
         nonhertzian.patches(rail, rail, 0.0, vertical_force=1e4)
     with pytest.raises(InvalidArgumentError, match="cells"):
-        nonhertzian.normal_patch(s, depth, 1.0).creep_forces(0.0, 0.0, 0.0, cells=1)
+        nonhertzian.normal_patch(s, depth, 1.0)[0].creep_forces(0.0, 0.0, 0.0, cells=1)
+
+
+def test_on_hertzian_profiles_the_dynamics_run_as_with_hertz():
+    # A 1:40 cone on a 300 mm crown: every patch of the table is a Hertz ellipse, so the
+    # non-Hertzian table must give the Hertz run (a disturbed tangent, all wheels).
+    from railwear import car_model, vehicle
+
+    car = car_model.Car.preset("unpowered")
+    runs = {
+        model: vehicle.simulate(
+            car,
+            None,
+            cone_wheel(),
+            circle_rail(),
+            length=120.0,
+            initial_lateral=2e-3,
+            contact_model=model,
+        )
+        for model in ("hertz", "kik-piotrowski")
+    }
+    hz, kp = runs["hertz"], runs["kik-piotrowski"]
+    scale = float(car.static_wheel_load)
+    for name in ("normal_force", "fx", "fy"):
+        a, b = getattr(hz, name)[:, :, 0], getattr(kp, name)[:, :, 0]
+        assert np.max(np.abs(a - b)) < 5e-3 * scale, name
+    for name in ("a", "b"):
+        a, b = getattr(hz, name)[:, :, 0], getattr(kp, name)[:, :, 0]
+        np.testing.assert_allclose(b, a, rtol=5e-3)
+    lateral = [r.coordinates[:, 1] for r in (hz, kp)]
+    assert np.max(np.abs(lateral[0] - lateral[1])) < 0.02 * 2e-3
+
+
+def test_on_worn_like_s1002_the_patches_carry_the_car(s1002):
+    # On S1002 / 60E1 at 1360 mm the centred contact is conformal: Hertz finds a tread
+    # contact and a second one beside it, the non-Hertzian table one wide patch; both
+    # carry the car's weight.
+    from railwear import car_model, vehicle
+
+    wheel, rail = s1002
+    car = car_model.Car.preset("unpowered")
+    r = vehicle.simulate(
+        car, None, wheel, rail, length=60.0, flange_back=1.360, contact_model="kik-piotrowski"
+    )
+    total = r.track_fz[-50:].sum(axis=(1, 2)).mean()
+    assert abs(total) == pytest.approx(8 * float(car.static_wheel_load), rel=2e-3)
+    assert np.all(r.normal_force[-50:, :, 1] == 0.0)
+    with pytest.raises(InvalidArgumentError, match="contact model"):
+        vehicle.simulate(car, None, wheel, rail, length=10.0, contact_model="winkler")

@@ -53,6 +53,7 @@ CYCLE_OPTIONS = {
     "wheel_profile": "--wheel",
     "track.rail_profile": "--rail",
     "flange_back": "--flange-back",
+    "contact_model": "--contact-model",
     "wear.scale": "--wear-scale",
     "calibration": "--calibration",
     "wear.hardness": "--hardness",
@@ -127,6 +128,12 @@ def _main(argv: list[str] | None) -> int:
         type=float,
         metavar="M",
         help="flange-back spacing of the wheelsets, m (default: 1.353, the car's)",
+    )
+    cyc.add_argument(
+        "--contact-model",
+        choices=("hertz", "kik-piotrowski"),
+        help="wheel-rail normal contact of the dynamics (default: hertz; kik-piotrowski: "
+        "non-Hertzian patches of the profiles' overlap)",
     )
     scale = cyc.add_mutually_exclusive_group()
     scale.add_argument(
@@ -425,6 +432,7 @@ def _cycle(args: argparse.Namespace) -> int:
         "wheel_profile": args.wheel,
         "track.rail_profile": args.rail,
         "flange_back": args.flange_back,
+        "contact_model": args.contact_model,
         "wear.hardness": args.hardness,
         "wear.scale": args.wear_scale,
         "line": args.line,

@@ -128,7 +128,7 @@ def nonhertz_patches(
 ) -> dict[str, Any]: ...
 def nonhertz_normal(
     s0: float, ds: float, depth: _F, curvature: _F, young: float, poisson: float
-) -> dict[str, Any] | None: ...
+) -> list[dict[str, Any]]: ...
 def nonhertz_creep(
     s: _F,
     ds: float,
@@ -206,6 +206,7 @@ def car_simulate(
     integrator: str,
     rtol: float,
     atol: float,
+    contact_model: str = "hertz",
 ) -> dict[str, Any]: ...
 
 # Wear (crates/railwear-py/src/wear.rs)

@@ -258,6 +258,11 @@ class Cycle:
         :data:`railwear.geometry.FLANGE_BACK_CRH380A`, the car's 1353 mm;
         :data:`railwear.geometry.FLANGE_BACK_S1002`, 1360 mm, is the mounting S1002 is
         designed for, with which the preset hunts: VALIDATION.md).
+    contact_model
+        The wheel-rail normal contact in the dynamics: ``"hertz"`` (the paper's: a Hertz
+        ellipse at each rigid contact point) or ``"kik-piotrowski"`` (the non-Hertzian
+        patches of the profiles' overlap, :mod:`railwear.nonhertzian`; see
+        :func:`railwear.vehicle.simulate`).
     speed
         Running speed, m/s (paper: 300 km/h).
     total_distance
@@ -272,6 +277,7 @@ class Cycle:
     car_parameters: dict[str, dict[str, float]] = field(default_factory=dict)
     wheel_profile: str = "LMA"
     flange_back: float = geometry.FLANGE_BACK_CRH380A
+    contact_model: str = "hertz"
     speed: float = 300 / 3.6
     total_distance: float = 210_000e3
     track: Track = field(default_factory=Track)
@@ -461,6 +467,7 @@ class Cycle:
                 f"`track.seed` must be a whole number, got {tr.seed!r}", argument="track.seed"
             )
         self._validate_cars()
+        _choice("contact_model", self.contact_model, vehicle.CONTACT_MODELS)
         _choice("track.spectrum", tr.spectrum, tuple(sorted(SPECTRA)))
         _choice("wear.slip_model", wm.slip_model, ("carter", "rigid", "local", "rigid-sliding"))
         _choice("wear.law", wm.law, ("archard", "t-gamma"))

@@ -82,6 +82,7 @@ def simulate_case(
         friction=cfg.track.friction,
         flange_back=cfg.flange_back,
         rail_inclination=cfg.track.rail_inclination,
+        contact_model=cast(vehicle.ContactModel, cfg.contact_model),  # checked by validate
     )
 
 

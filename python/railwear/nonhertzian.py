@@ -332,7 +332,7 @@ def normal_patch(
     *,
     young: float = STEEL_YOUNG,
     poisson: float = STEEL_POISSON,
-) -> NormalPatch | None:
+) -> tuple[NormalPatch, ...]:
     """Solve the normal problem of one region from its sampled overlap.
 
     Parameters
@@ -349,8 +349,9 @@ def normal_patch(
 
     Returns
     -------
-    NormalPatch or None
-        None where nothing overlaps.
+    tuple of NormalPatch
+        One patch per hump of the overlap around its deepest point (a valley deeper than
+        half the lower hump's depth separates two), none where nothing overlaps.
 
     Raises
     ------
@@ -377,4 +378,4 @@ def normal_patch(
         scalar("young", young),
         scalar("poisson", poisson),
     )
-    return None if q is None else NormalPatch(**NormalPatch._from_core(q))
+    return tuple(NormalPatch(**NormalPatch._from_core(d)) for d in q)

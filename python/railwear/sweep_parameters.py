@@ -282,8 +282,14 @@ def profile_digest(profile: Profile) -> str:
 
 
 def identity(config: Cycle, profs: Mapping[str, Profile]) -> dict[str, Any]:
-    """Return the data a run's id hashes: the configuration, profiles by their points."""
+    """Return the data a run's id hashes: the configuration, profiles by their points.
+
+    ``contact_model`` joined the cycle later; at its default it is left out, so that the
+    runs of stores written before it keep their ids.
+    """
     data = config_to_json(config)
+    if data.get("contact_model") == "hertz":
+        del data["contact_model"]
     for name, prof in profs.items():
         data[name] = profile_digest(prof)
     return data

@@ -103,7 +103,8 @@ fn normal_dict<'py>(py: Python<'py>, p: &NormalPatch) -> PyResult<Bound<'py, PyD
 }
 
 /// The normal solution of one region from its sampled overlap (see
-/// `railwear_contact::nonhertz::normal_patch`); `None` where nothing overlaps.
+/// `railwear_contact::nonhertz::normal_patch`): one dict per patch, none where nothing
+/// overlaps.
 #[pyfunction]
 #[pyo3(signature = (s0, ds, depth, curvature, young, poisson))]
 fn nonhertz_normal<'py>(
@@ -114,7 +115,7 @@ fn nonhertz_normal<'py>(
     curvature: PyReadonlyArray1<'py, f64>,
     young: f64,
     poisson: f64,
-) -> PyResult<Option<Bound<'py, PyDict>>> {
+) -> PyResult<Bound<'py, PyList>> {
     let region = Interpenetration {
         s0,
         ds,
@@ -125,7 +126,11 @@ fn nonhertz_normal<'py>(
     let p = py
         .detach(|| normal_patch(&region, &elastic))
         .map_err(|e| contact_error(py, e))?;
-    p.as_ref().map(|p| normal_dict(py, p)).transpose()
+    let list = PyList::empty(py);
+    for patch in &p {
+        list.append(normal_dict(py, patch)?)?;
+    }
+    Ok(list)
 }
 
 fn patch_dict<'py>(

@@ -11,8 +11,8 @@
 //! of that plane, at points s along it.
 
 use super::*;
-use crate::hertz::Elastic;
-use crate::nonhertz::{normal_patch, Interpenetration, NormalPatch};
+use crate::hertz::{Elastic, HertzShape};
+use crate::nonhertz::{hump_ends, normal_patch, Interpenetration, NormalPatch};
 
 /// The overlap of one region, sampled across its tangent plane.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -71,7 +71,24 @@ pub struct SectionPatch {
     pub patch: NormalPatch,
 }
 
-/// Share of the lens's chord sampled beyond each of its ends, so that the sampled
+/// Relative accuracy of the load that [`ContactGeometry::patches_at_load`] carries.
+pub const LOAD_TOLERANCE: f64 = 1e-7;
+
+/// A tangent plane in a side frame: its origin and unit tangent (Y, Z).
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    origin: [f64; 2],
+    t: [f64; 2],
+}
+
+impl Frame {
+    /// Coordinate of point `p` along the tangent.
+    fn along(&self, p: [f64; 2]) -> f64 {
+        (p[0] - self.origin[0]) * self.t[0] + (p[1] - self.origin[1]) * self.t[1]
+    }
+}
+
+/// Share of the lens's width sampled beyond each of its ends, so that the sampled
 /// overlap is closed.
 const END_MARGIN: f64 = 0.15;
 
@@ -104,15 +121,21 @@ impl Section<'_> {
     /// Height of the rail above the wheel point of profile position y_w (m; positive
     /// where they overlap), on the splines.
     fn vertical_overlap(&self, yw: f64) -> f64 {
-        let g = self.g;
         let (p, ..) = self.wheel(yw);
-        let (ca, sa) = (g.m.inclination.cos(), g.m.inclination.sin());
-        let local = p[0] - g.rail_shift_y;
-        let u = invert_rail(&g.rail, g.rail_range, ca, sa, local, g.lookup_u(local));
-        if (u * ca - g.rail.eval(u)[0] * sa - local).abs() > 1e-9 {
+        let u = self.rail_under(p[0]);
+        let rail = self.rail(u).0;
+        if (rail[0] - p[0]).abs() > 1e-9 {
             return f64::NEG_INFINITY; // beside the rail head
         }
-        self.rail(u).0[1] - p[1]
+        rail[1] - p[1]
+    }
+
+    /// Rail parameter of the rail point at lateral position `y` (side frame).
+    fn rail_under(&self, y: f64) -> f64 {
+        let g = self.g;
+        let (ca, sa) = (g.m.inclination.cos(), g.m.inclination.sin());
+        let local = y - g.rail_shift_y;
+        invert_rail(&g.rail, g.rail_range, ca, sa, local, g.lookup_u(local))
     }
 
     /// Rail point (Y, Z) of rail parameter u in the side frame and its derivative.
@@ -241,11 +264,14 @@ impl ContactGeometry {
                 0.5 * (lo + hi)
             };
             let (yw_a, yw_b) = (cut(start - 1, start), cut(k, k - 1));
+            let deepest = (start..k)
+                .max_by(|&i, &j| overlap[i].1.total_cmp(&overlap[j].1))
+                .map_or(0.5 * (yw_a + yw_b), |i| overlap[i].0);
             // The chord's ends are on both curves, so the overlap closes within a small
             // margin; widen it where the crossings' curves part only slowly.
             let mut margin = END_MARGIN;
             let region = loop {
-                let r = self.region(&sec, (yw_a, yw_b), samples, margin)?;
+                let r = self.region(&sec, (yw_a, yw_b), deepest, samples, margin)?;
                 let open = r.depth.first().is_some_and(|&h| h > 0.0)
                     || r.depth.last().is_some_and(|&h| h > 0.0);
                 if !open || margin > 2.0 {
@@ -253,7 +279,36 @@ impl ContactGeometry {
                 }
                 margin *= 2.0;
             };
-            regions.push(region);
+            // A lens with humps (a valley deeper than half the lower one) is as many
+            // patches, each sampled in the tangent plane of its own ends, its valley ends
+            // closed: where two lenses merge, each keeps its own plane.
+            let humps = hump_ends(&region.interpenetration())?;
+            if humps.len() <= 1 {
+                regions.push(region);
+                continue;
+            }
+            for (ends, valley) in humps {
+                let at = |f: &[f64], s: f64| region.at(f, s);
+                // The hump's deepest sample sets its plane.
+                let k0 = ((ends[0] - region.s0) / region.ds).ceil().max(0.0) as usize;
+                let k1 = (((ends[1] - region.s0) / region.ds).floor() as usize)
+                    .min(region.depth.len() - 1);
+                let km = (k0..=k1.max(k0))
+                    .max_by(|&i, &j| region.depth[i].total_cmp(&region.depth[j]))
+                    .unwrap_or(k0);
+                let (frame, _) = self.frame_at(&sec, region.wheel_y[km]);
+                let u = [at(&region.rail_y, ends[0]), at(&region.rail_y, ends[1])];
+                let range = (frame.along(sec.rail(u[0]).0), frame.along(sec.rail(u[1]).0));
+                let start = (at(&region.wheel_y, ends[0]), u[0]);
+                let mut hump = self.sample_between(&sec, &frame, range, start, samples, margin)?;
+                for k in 0..hump.depth.len() {
+                    let s = hump.s0 + k as f64 * hump.ds;
+                    if (valley[0] && s < range.0) || (valley[1] && s > range.1) {
+                        hump.depth[k] = hump.depth[k].min(-f64::MIN_POSITIVE);
+                    }
+                }
+                regions.push(hump);
+            }
         }
         Ok(regions)
     }
@@ -263,22 +318,53 @@ impl ContactGeometry {
         &self,
         sec: &Section,
         (yw_a, yw_b): (f64, f64),
+        yw_deepest: f64,
+        samples: usize,
+        margin: f64,
+    ) -> Result<RegionSection> {
+        let (frame, _) = self.frame_at(sec, yw_deepest);
+        let (pa, pb) = (sec.wheel(yw_a).0, sec.wheel(yw_b).0);
+        let u_a = sec.rail_under(pa[0]);
+        let range = (frame.along(pa), frame.along(pb));
+        self.sample_between(sec, &frame, range, (yw_a, u_a), samples, margin)
+    }
+
+    /// The tangent plane at wheel position `yw`: through the middle of the wheel point and
+    /// the rail point under it, at the mean of their slope angles (the surfaces are
+    /// parallel where a lens first closes, and nearly so at its deepest point). Also the
+    /// rail parameter there.
+    fn frame_at(&self, sec: &Section, yw: f64) -> (Frame, f64) {
+        let (pw, dw, ..) = sec.wheel(yw);
+        let u = sec.rail_under(pw[0]);
+        let (pr, dr) = sec.rail(u);
+        let angle = 0.5 * (dw[1].atan2(dw[0]) + dr[1].atan2(dr[0]));
+        let frame = Frame {
+            origin: [0.5 * (pw[0] + pr[0]), 0.5 * (pw[1] + pr[1])],
+            t: [angle.cos(), angle.sin()],
+        };
+        (frame, u)
+    }
+
+    /// The overlap sampled in `frame` from `range.0` to `range.1` along it (the lens's
+    /// ends) and a share `margin` of that beyond each end, the Newton searches starting
+    /// from wheel position and rail parameter `start`.
+    fn sample_between(
+        &self,
+        sec: &Section,
+        frame: &Frame,
+        range: (f64, f64),
+        start: (f64, f64),
         samples: usize,
         margin: f64,
     ) -> Result<RegionSection> {
         let (sign, wheel_range) = (sec.sign, self.wheel.range());
-        let (pa, ..) = sec.wheel(yw_a);
-        let (pb, ..) = sec.wheel(yw_b);
-        let chord = [pb[0] - pa[0], pb[1] - pa[1]];
-        let len = chord[0].hypot(chord[1]);
-        let t = [chord[0] / len, chord[1] / len];
+        let (t, origin) = (frame.t, frame.origin);
         // Normal from the rail into the wheel (upwards).
         let nrm = [-t[1], t[0]];
-        let origin = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+        let len = (range.1 - range.0).abs().max(1e-12);
         let count = samples + 2 * ((samples as f64 * margin).ceil() as usize);
         let ds = len * (1.0 + 2.0 * margin) / (count - 1) as f64;
-        let s0 = -0.5 * (count - 1) as f64 * ds;
-        let (ca, sa) = (self.m.inclination.cos(), self.m.inclination.sin());
+        let s0 = 0.5 * (range.0 + range.1) - 0.5 * (count - 1) as f64 * ds;
         let mut out = RegionSection {
             s0,
             ds,
@@ -290,16 +376,7 @@ impl ContactGeometry {
             what: "overlap regions",
             reason: "a profile turns back on itself across a contact region",
         };
-        // Both Newton searches start at the lens's first crossing.
-        let mut yw = yw_a;
-        let mut u = invert_rail(
-            &self.rail,
-            self.rail_range,
-            ca,
-            sa,
-            pa[0] - self.rail_shift_y,
-            self.lookup_u(pa[0] - self.rail_shift_y),
-        );
+        let (mut yw, mut u) = start;
         for k in 0..count {
             let s = s0 + k as f64 * ds;
             yw = project(
@@ -342,8 +419,11 @@ impl ContactGeometry {
     ) -> Result<Vec<SectionPatch>> {
         let mut out = Vec::new();
         for section in self.overlap_regions(pose, side, vertical_approach, samples)? {
-            if let Some(patch) = normal_patch(&section.interpenetration(), elastic)? {
-                out.push(SectionPatch { section, patch });
+            for patch in normal_patch(&section.interpenetration(), elastic)? {
+                out.push(SectionPatch {
+                    section: section.clone(),
+                    patch,
+                });
             }
         }
         Ok(out)
@@ -351,7 +431,10 @@ impl ContactGeometry {
 
     /// The patches of wheel `side` under the vertical load `vertical_force` (N): the
     /// vertical approach at which the patches' normal forces carry it (their vertical
-    /// components; the creep forces' are left out), and the patches there.
+    /// components; the creep forces' are left out) to [`LOAD_TOLERANCE`], and the patches
+    /// there. Where two regions merge as the wheel is pressed in, the load the patches
+    /// carry jumps (the method solves each region on its own); a load inside the jump
+    /// gets the nearer side of it.
     pub fn patches_at_load(
         &self,
         pose: &WheelsetContact,
@@ -366,36 +449,68 @@ impl ContactGeometry {
                 .map(|sp| sp.patch.normal_force * sp.section.contact_angle.cos())
                 .sum()
         };
-        // The load grows about as dz^1.5 (and jumps in slope where a patch appears): a
-        // bracketed search on Q^(2/3), nearly linear in dz.
+        // The load grows about as dz^1.5 (its slope jumps where a patch appears), so
+        // Q^(2/3) is nearly proportional to dz: each step rescales dz by the ratio of the
+        // target to Q^(2/3), kept inside the bracket found so far (bisecting where it
+        // would leave it). The start is the Hertz approach at the rigid contact.
+        let p0 = pose.primary[side];
+        let start = HertzShape::new(p0.curvature_a, p0.curvature_b.max(1e-3), elastic)
+            .map(|h| h.approach_coef * vertical_force.powf(2.0 / 3.0) / p0.contact_angle.cos())
+            .unwrap_or(5e-5);
         let target = vertical_force.powf(2.0 / 3.0);
-        let mut failure = None;
-        let mut f = |dz: f64| match self.patches(pose, side, dz, samples, elastic) {
-            Ok(p) => carried(&p).powf(2.0 / 3.0) - target,
-            Err(e) => {
-                failure.get_or_insert(e);
-                f64::NAN
+        let (mut lo, mut hi) = (0.0, f64::INFINITY);
+        // The solutions at the bracket's ends: where two regions merge, the load jumps
+        // (the merged region's virtual penetration differs), and the bracket closes on
+        // the jump; the end nearer the load is the answer.
+        let mut below: Option<(f64, f64, Vec<SectionPatch>)> = None;
+        let mut above: Option<(f64, f64, Vec<SectionPatch>)> = None;
+        let mut dz = start;
+        for k in 0..200 {
+            let patches = self.patches(pose, side, dz, samples, elastic)?;
+            let q = carried(&patches);
+            if (q - vertical_force).abs() <= LOAD_TOLERANCE * vertical_force {
+                return Ok((dz, patches));
             }
+            let next = if q > 0.0 {
+                dz * target / q.powf(2.0 / 3.0)
+            } else {
+                2.0 * dz
+            };
+            if q < vertical_force {
+                lo = dz;
+                below = Some((dz, q, patches));
+            } else {
+                hi = dz;
+                above = Some((dz, q, patches));
+            }
+            if hi.is_finite() && hi - lo <= 1e-12 * hi {
+                break;
+            }
+            // Every third step bisects, so that a slowly closing bracket still closes.
+            dz = if next > lo && next < hi && k % 3 != 2 {
+                next
+            } else if hi.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                2.0 * lo.max(dz)
+            };
+        }
+        let nearer = match (below, above) {
+            (Some(b), Some(a)) => Some(if vertical_force - b.1 <= a.1 - vertical_force {
+                b
+            } else {
+                a
+            }),
+            (b, a) => a.or(b),
         };
-        let (lo, flo) = (0.0, -target);
-        let mut hi = 5e-5;
-        let mut fhi = f(hi);
-        let mut doublings = 0;
-        while fhi < 0.0 && doublings < 40 {
-            hi *= 2.0;
-            fhi = f(hi);
-            doublings += 1;
+        if let Some((dz, q, patches)) = nearer {
+            if q > 0.0 && (q - vertical_force).abs() <= 0.5 * vertical_force {
+                return Ok((dz, patches));
+            }
         }
-        if fhi.is_nan() || fhi < 0.0 {
-            return Err(failure.unwrap_or(ContactError::OutOfRange {
-                what: "non-Hertzian contact",
-                reason: "no vertical approach carries this load",
-            }));
-        }
-        let dz = illinois(&mut f, lo, hi, flo, fhi, 1e-13);
-        if let Some(e) = failure {
-            return Err(e);
-        }
-        Ok((dz, self.patches(pose, side, dz, samples, elastic)?))
+        Err(ContactError::OutOfRange {
+            what: "non-Hertzian contact",
+            reason: "no vertical approach carries this load",
+        })
     }
 }

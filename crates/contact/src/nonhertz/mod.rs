@@ -44,7 +44,7 @@
 mod normal;
 mod tangential;
 
-pub use normal::{normal_patch, EquivalentEllipse, Interpenetration, NormalPatch};
+pub use normal::{hump_ends, normal_patch, EquivalentEllipse, Interpenetration, NormalPatch};
 pub use tangential::{flexibility_ellipse, patch_creep_forces, PatchRolling};
 
 #[cfg(test)]
@@ -91,7 +91,7 @@ mod tests {
             let hz = shape.at_force(n_ref).unwrap();
             let (s0, ds, depth, curvature) = hertzian(a_curv, b_curv, hz.approach, 801);
             let region = section(s0, ds, &depth, &curvature);
-            let p = normal_patch(&region, &elastic).unwrap().unwrap();
+            let p = normal_patch(&region, &elastic).unwrap().remove(0);
             let rel = |x: f64, y: f64| (x - y).abs() / y;
             // Claimed: force and pressure maximum within 0.5 %, extents within 1 % on 800
             // samples across 1.5 overlap widths (the strips' edges sit on the samples).
@@ -126,7 +126,7 @@ mod tests {
         let region = section(0.0, 1e-4, &depth, &curvature);
         assert!(normal_patch(&region, &Elastic::default())
             .unwrap()
-            .is_none());
+            .is_empty());
     }
 
     #[test]
@@ -145,7 +145,7 @@ mod tests {
         let hz = shape.at_force(80e3).unwrap();
         let (s0, ds, depth, curvature) = hertzian(a_curv, b_curv, hz.approach, 801);
         let region = section(s0, ds, &depth, &curvature);
-        let p = normal_patch(&region, &elastic).unwrap().unwrap();
+        let p = normal_patch(&region, &elastic).unwrap().remove(0);
         for creep in [
             [1e-3, 0.0, 0.0],
             [0.0, 1e-3, 0.0],

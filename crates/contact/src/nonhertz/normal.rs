@@ -149,8 +149,8 @@ impl Interpenetration<'_> {
         Ok(())
     }
 
-    /// The rigid overlap's deepest sample and the ends of its connected range around it.
-    fn region(&self) -> Result<Option<(usize, f64, f64)>> {
+    /// The humps of the rigid overlap's connected range around its deepest sample.
+    fn humps(&self) -> Result<Vec<Hump>> {
         let h = self.depth;
         let (m, &hm) = h
             .iter()
@@ -158,39 +158,127 @@ impl Interpenetration<'_> {
             .max_by(|a, b| a.1.total_cmp(b.1))
             .unwrap_or((0, &0.0));
         if hm <= 0.0 {
-            return Ok(None);
+            return Ok(Vec::new());
         }
-        let s = |k: usize| self.s0 + k as f64 * self.ds;
         let open = || ContactError::OutOfRange {
             what: "non-Hertzian contact",
             reason: "the overlap reaches the end of the sampled section: sample a wider one",
         };
         let lo = (0..m).rev().find(|&k| h[k] <= 0.0).ok_or_else(open)?;
         let hi = (m + 1..h.len()).find(|&k| h[k] <= 0.0).ok_or_else(open)?;
-        Ok(Some((
-            m,
-            crossing(s, h, lo + 1, lo),
-            crossing(s, h, hi - 1, hi),
-        )))
+        let s = |k: usize| self.s0 + k as f64 * self.ds;
+        let whole = Hump {
+            first: lo + 1,
+            last: hi - 1,
+            s_lo: crossing(s, h, lo + 1, lo),
+            s_hi: crossing(s, h, hi - 1, hi),
+            valley: [false, false],
+        };
+        let mut out = Vec::new();
+        split_at_valleys(h, &s, whole, &mut out);
+        Ok(out)
     }
 }
 
-/// Solve the normal problem of one region at its sampled interpenetration: the patch
-/// (strips of the virtual overlap), its pressure and force. `None` where the surfaces do
-/// not overlap.
-pub fn normal_patch(region: &Interpenetration, elastic: &Elastic) -> Result<Option<NormalPatch>> {
+/// Samples `first..=last` of a region (all overlapping) that form one patch, and its
+/// lateral ends: the overlap's zero crossings, or the valley where it meets the next hump.
+#[derive(Debug, Clone, Copy)]
+struct Hump {
+    first: usize,
+    last: usize,
+    s_lo: f64,
+    s_hi: f64,
+    /// Whether each end is a valley (not a zero crossing).
+    valley: [bool; 2],
+}
+
+/// A valley between two humps separates them where it lies below this share of the
+/// lower hump's depth: about where their virtual patches (ε ≈ 0.5) part. Above it they
+/// count as one patch. (The method solves separate patches on their own, so the carried
+/// load changes where the valley crosses the share.)
+const VALLEY_SHARE: f64 = 0.5;
+
+/// Split `hump` at its deepest significant valley, recursively, into `out` (in order).
+fn split_at_valleys(h: &[f64], s: &impl Fn(usize) -> f64, hump: Hump, out: &mut Vec<Hump>) {
+    let mut best: Option<(usize, f64)> = None;
+    for v in hump.first + 1..hump.last {
+        if !(h[v] <= h[v - 1] && h[v] < h[v + 1]) {
+            continue;
+        }
+        let left = h[hump.first..v].iter().cloned().fold(f64::MIN, f64::max);
+        let right = h[v + 1..=hump.last]
+            .iter()
+            .cloned()
+            .fold(f64::MIN, f64::max);
+        let lower = left.min(right);
+        if h[v] < VALLEY_SHARE * lower && best.is_none_or(|(_, d)| h[v] / lower < d) {
+            best = Some((v, h[v] / lower));
+        }
+    }
+    match best {
+        None => out.push(hump),
+        Some((v, _)) => {
+            let left = Hump {
+                last: v,
+                s_hi: s(v),
+                valley: [hump.valley[0], true],
+                ..hump
+            };
+            let right = Hump {
+                first: v,
+                s_lo: s(v),
+                valley: [true, hump.valley[1]],
+                ..hump
+            };
+            split_at_valleys(h, s, left, out);
+            split_at_valleys(h, s, right, out);
+        }
+    }
+}
+
+/// The humps of a region's overlap around its deepest point: for each, its lateral ends
+/// and whether each end is a valley shared with the next hump (else a zero crossing).
+pub fn hump_ends(region: &Interpenetration) -> Result<Vec<([f64; 2], [bool; 2])>> {
     region.validate()?;
-    let Some((m, s_lo, s_hi)) = region.region()? else {
-        return Ok(None);
-    };
+    Ok(region
+        .humps()?
+        .into_iter()
+        .map(|h| ([h.s_lo, h.s_hi], h.valley))
+        .collect())
+}
+
+/// Solve the normal problem of one region at its sampled interpenetration: its patches
+/// (strips of the virtual overlap of each hump of the overlap), their pressures and
+/// forces; none where the surfaces do not overlap.
+pub fn normal_patch(region: &Interpenetration, elastic: &Elastic) -> Result<Vec<NormalPatch>> {
+    region.validate()?;
     let e_star = elastic.contact_modulus()?;
+    region
+        .humps()?
+        .into_iter()
+        .map(|hump| hump_patch(region, hump, elastic, e_star))
+        .collect()
+}
+
+/// The patch of one hump.
+fn hump_patch(
+    region: &Interpenetration,
+    hump: Hump,
+    elastic: &Elastic,
+    e_star: f64,
+) -> Result<NormalPatch> {
     let (h, ds) = (region.depth, region.ds);
     let s = |k: usize| region.s0 + k as f64 * ds;
+    let range = hump.first..=hump.last;
+    let m = range
+        .clone()
+        .max_by(|&i, &j| h[i].total_cmp(&h[j]))
+        .unwrap_or(hump.first);
     let delta = h[m];
     // The equivalent Hertz problem: the longitudinal curvature at the deepest point, and
-    // the lateral curvature of the parabola with the region's depth and overlap width.
-    let width = s_hi - s_lo;
-    let centre = 0.5 * (s_lo + s_hi);
+    // the lateral curvature of the parabola with the hump's depth and overlap width.
+    let width = hump.s_hi - hump.s_lo;
+    let centre = 0.5 * (hump.s_lo + hump.s_hi);
     let curvature_a = region.curvature[m];
     let curvature_b = 4.0 * delta / (width * width);
     let shape = HertzShape::new(curvature_a, curvature_b, elastic)?;
@@ -217,26 +305,26 @@ pub fn normal_patch(region: &Interpenetration, elastic: &Elastic) -> Result<Opti
     // Pressure shape per strip: sqrt of the virtual overlap times the curvature, which is
     // x_l A (the peak of a plane strip of half-length x_l) and, for a constant A, makes the
     // pressure sqrt(virtual overlap); in the Hertz limit p0 sqrt(1 - x²/a² - y²/b²).
-    let virtual_depth: Vec<f64> = h
-        .iter()
-        .enumerate()
-        .map(|(k, &hk)| {
-            let t = (s(k) - centre) / b_h;
-            let eps = (eps_x - (eps_x - eps_y) * t * t).clamp(0.0, 1.0);
-            hk - (1.0 - eps) * delta
-        })
-        .collect();
+    let virtual_depth = |k: usize| {
+        let t = (s(k) - centre) / b_h;
+        let eps = (eps_x - (eps_x - eps_y) * t * t).clamp(0.0, 1.0);
+        h[k] - (1.0 - eps) * delta
+    };
     let mut shape_peak = Vec::new();
-    for (k, (&hv, &ak)) in virtual_depth.iter().zip(region.curvature).enumerate() {
+    let mut inside = Vec::new();
+    for k in range.clone() {
+        let hv = virtual_depth(k);
         if hv <= 0.0 {
             continue;
         }
+        let ak = region.curvature[k];
+        inside.push(k);
         strips.s.push(s(k));
         strips.half_length.push((hv / ak).sqrt());
         shape_peak.push((hv * ak).sqrt());
     }
     if strips.s.is_empty() {
-        // A region narrower than a sample: too coarse a section.
+        // A hump narrower than a sample: too coarse a section.
         return Err(ContactError::OutOfRange {
             what: "non-Hertzian contact",
             reason: "the contact patch is narrower than the section's sample spacing",
@@ -249,7 +337,7 @@ pub fn normal_patch(region: &Interpenetration, elastic: &Elastic) -> Result<Opti
         .max_by(|a, b| a.1.total_cmp(b.1))
         .unwrap_or((0, &0.0));
     let sc = strips.s[jc];
-    let depth_c = h[((sc - region.s0) / ds).round() as usize];
+    let depth_c = h[inside[jc]];
     // Surface displacement there, per unit shape peak: ∑ over strips.
     let mut displacement = 0.0;
     for (j, (&sj, &xl)) in strips.s.iter().zip(&strips.half_length).enumerate() {
@@ -270,17 +358,25 @@ pub fn normal_patch(region: &Interpenetration, elastic: &Elastic) -> Result<Opti
         strips.peak_pressure.push(p);
         strips.max_pressure = strips.max_pressure.max(p);
     }
-    // The lateral extent between the virtual overlap's outermost zero crossings.
-    let inside: Vec<usize> = (0..h.len()).filter(|&k| virtual_depth[k] > 0.0).collect();
+    // The lateral extent between the virtual overlap's outermost zero crossings (or the
+    // hump's valley end, where the virtual overlap reaches it).
     let (first, last) = (inside[0], inside[inside.len() - 1]);
-    // Both ends of the samples lie outside the region, so outside the virtual patch too.
-    let left = crossing(s, &virtual_depth, first, first - 1);
-    let right = crossing(s, &virtual_depth, last, last + 1);
+    let vd: Vec<f64> = (0..h.len()).map(virtual_depth).collect();
+    let left = if first > hump.first {
+        crossing(s, &vd, first, first - 1)
+    } else {
+        hump.s_lo.max(s(first) - 0.5 * ds)
+    };
+    let right = if last < hump.last {
+        crossing(s, &vd, last, last + 1)
+    } else {
+        hump.s_hi.min(s(last) + 0.5 * ds)
+    };
     strips.normal_force = force;
     strips.area = area;
     strips.centre = moment / force;
     strips.width = right - left;
-    Ok(Some(strips))
+    Ok(strips)
 }
 
 #[cfg(test)]

@@ -17,6 +17,8 @@ pub const TABLE_MEMO: usize = 4;
 /// The contact tables built last, with their inputs as bits.
 type Memo = Mutex<VecDeque<(Vec<u64>, ContactTable)>>;
 static MEMO: OnceLock<Memo> = OnceLock::new();
+/// Held while a table is built.
+static BUILDING: Mutex<()> = Mutex::new(());
 
 /// Least lateral range the contact table must cover (m): 2 x 8 mm, beyond the tread
 /// motions of running, up to the flange.
@@ -115,13 +117,21 @@ impl ContactTable {
         let memo = MEMO.get_or_init(|| Mutex::new(VecDeque::new()));
         // A poisoned lock only means another thread panicked while holding it: the
         // entries themselves are whole (each is pushed after its build).
-        let found = memo
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, t)| t.clone());
-        if let Some(t) = found {
+        let found = || {
+            memo.lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, t)| t.clone())
+        };
+        if let Some(t) = found() {
+            return Ok(t);
+        }
+        // One build at a time (each runs its rows in parallel): cases of one step that
+        // start together then wait for the first one's table instead of building it
+        // again.
+        let _building = BUILDING.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(t) = found() {
             return Ok(t);
         }
         crate::positive("y_max", y_max)?;
@@ -159,7 +169,7 @@ impl ContactTable {
         // rail head) towards the ends of the range; the table then covers the contiguous
         // range around the centre where the geometry solves, and beyond it the wheelset
         // counts as derailed.
-        let solved: Vec<_> = ys.iter().map(|&y| geom.solve(y, 0.0)).collect();
+        let solved: Vec<_> = ys.par_iter().map(|&y| geom.solve(y, 0.0)).collect();
         let centre = n / 2;
         if let Err(e) = &solved[centre] {
             return Err(model_error(format!(
@@ -222,9 +232,15 @@ impl ContactTable {
                     .last()
                     .unwrap_or(c);
                 if rows[hi].y - rows[lo].y < MIN_TABLE_SPAN {
+                    let why = [lo.checked_sub(1), Some(hi + 1)]
+                        .into_iter()
+                        .flatten()
+                        .find_map(|i| solved.get(i).and_then(|r| r.as_ref().err()))
+                        .cloned()
+                        .unwrap_or_default();
                     return Err(model_error(format!(
                         "non-Hertzian contact table: the patches solve only from y = {:.2} to \
-                         {:.2} mm",
+                         {:.2} mm ({why})",
                         rows[lo].y * 1e3,
                         rows[hi].y * 1e3
                     )));
