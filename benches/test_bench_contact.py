@@ -81,3 +81,13 @@ def test_hertz_100k(benchmark, batch):
     benchmark.pedantic(
         contact.hertz, args=(curv_a, curv_b, batch["normal_force"]), rounds=5, iterations=1
     )
+
+
+def test_nonhertzian_patches_of_a_wheelset(benchmark):
+    # Both wheels of S1002 on 60E1 at 1360 mm, 4 mm off centre, under 70 kN each: the
+    # geometry, the overlap sections and the load solve (what a contact-table row costs).
+    from railwear import nonhertzian, profiles
+
+    wheel, rail = profiles.load("S1002"), profiles.load("60E1")
+    c = benchmark(nonhertzian.patches, wheel, rail, 0.004, vertical_force=7e4, flange_back=1.360)
+    assert len(c.patches) == 2

@@ -43,15 +43,39 @@ def as_the_cycle_runs():
     return cfg, case, profiles.load(cfg.wheel_profile), profiles.load(cfg.track.rail_profile)
 
 
+@pytest.mark.parametrize("contact_model", ["hertz", "kik-piotrowski"])
 @pytest.mark.parametrize("kind", ["motor", "unpowered"])
-def test_a_cycle_run_of_each_car(benchmark, as_the_cycle_runs, kind):
+def test_a_cycle_run_of_each_car(benchmark, as_the_cycle_runs, kind, contact_model):
     # A run as a cycle step runs it (irregularities, sampling, drive step); the
-    # real-time factor per core is its simulated time over the measured time.
+    # real-time factor per core is its simulated time over the measured time. The contact
+    # table is built before (a cycle step builds it once for all its cases), so this is
+    # the time loop alone; with either contact model it costs the same.
     from railwear import cycle
 
     cfg, case, wheel, rail = as_the_cycle_runs
+    cfg = cfg.updated({"contact_model": contact_model})
     car = car_model.Car.preset(kind)
     vehicle.simulate(car, length=10.0)  # build the process-wide creep table first
+    cycle.simulate_case(cfg, car, case, wheel, rail)  # and this run's contact table
     r = benchmark(cycle.simulate_case, cfg, car, case, wheel, rail)
     benchmark.extra_info["simulated_s"] = float(r.time[-1])
     assert r.time[-1] > 12.0
+
+
+@pytest.mark.parametrize("contact_model", ["hertz", "kik-piotrowski"])
+def test_contact_table_build(benchmark, contact_model):
+    # The contact table of LMA on 60E1 (561 lateral positions, both wheels), built anew
+    # each round (a new profile each time: the table memo would return it otherwise), as
+    # a cycle step builds one per car.
+    from railwear import profiles
+
+    car = car_model.Car.preset("unpowered")
+    wheel = profiles.load("LMA")
+    rounds = iter(range(1_000_000))
+
+    def build():
+        k = next(rounds)
+        worn = profiles.Profile(wheel.y, wheel.z - 1e-9 * k, "wheel", "LMA")
+        vehicle.simulate(car, None, worn, length=1.0, contact_model=contact_model)
+
+    benchmark.pedantic(build, rounds=3, iterations=1)

@@ -554,14 +554,15 @@ def test_a_checkpoint_of_the_flat_configuration_resumes(uninterrupted, tmp_path)
     shutil.copytree(out / store.CHECKPOINT, old / store.CHECKPOINT)
     conf = old / store.CHECKPOINT / "config.json"
     # As an earlier version wrote it: the flat CycleConfig's fields, and from before
-    # lines were data, without line and irregularity_record.
+    # lines were data and the contact model a choice, without line, irregularity_record
+    # and contact_model.
     data = json.loads(conf.read_text())
     for part in ("track", "wear", "numerics"):
         data.update(data.pop(part))
     data["wear_map"] = data.pop("coefficients")
     for old_name in ("law", "scale"):
         data[f"wear_{old_name}"] = data.pop(old_name)
-    del data["line"], data["irregularity_record"]
+    del data["line"], data["irregularity_record"], data["contact_model"]
     assert set(data) == set(  # the CycleConfig of d323175, typed in again
         "cars total_distance step_distance max_step_depth speed spectrum irregularity_scale "
         "seed friction wheel_profile rail_profile rail_inclination flange_back car_parameters "

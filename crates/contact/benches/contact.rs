@@ -91,5 +91,57 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// A tread-like Hertzian overlap (A 1.09, B 1.67 1/m at 70 kN's approach), 400 samples.
+fn hertzian_overlap() -> (f64, f64, Vec<f64>, Vec<f64>) {
+    let (a_curv, b_curv) = (1.087, 1.667);
+    let approach = railwear_contact::HertzShape::new(a_curv, b_curv, &Elastic::default())
+        .map(|s| s.approach_coef * 7e4_f64.powf(2.0 / 3.0))
+        .unwrap_or(1e-4);
+    let half = 1.5 * (approach / b_curv).sqrt();
+    let n = 400;
+    let ds = 2.0 * half / (n - 1) as f64;
+    let depth = (0..n)
+        .map(|k| {
+            let s = -half + k as f64 * ds;
+            approach - b_curv * s * s
+        })
+        .collect();
+    (-half, ds, depth, vec![a_curv; n])
+}
+
+fn bench_nonhertz(c: &mut Criterion) {
+    use railwear_contact::nonhertz::{
+        normal_patch, patch_creep_forces, Interpenetration, PatchRolling,
+    };
+    let (s0, ds, depth, curvature) = hertzian_overlap();
+    let region = Interpenetration {
+        s0,
+        ds,
+        depth: &depth,
+        curvature: &curvature,
+    };
+    let el = Elastic::default();
+    c.bench_function("non-Hertzian normal patch (400 samples)", |b| {
+        b.iter(|| normal_patch(black_box(&region), &el))
+    });
+    let Ok(patches) = normal_patch(&region, &el) else {
+        return;
+    };
+    let Some(patch) = patches.first() else {
+        return;
+    };
+    let rolling = PatchRolling {
+        xi: 5e-4,
+        eta: -3e-4,
+        phi: 0.2,
+        mu: 0.35,
+        shear_modulus: 8.2e10,
+        poisson: 0.28,
+    };
+    c.bench_function("non-Hertzian FASTSIM by strips (40 cells)", |b| {
+        b.iter(|| patch_creep_forces(black_box(patch), &rolling, 40))
+    });
+}
+
+criterion_group!(benches, bench, bench_nonhertz);
 criterion_main!(benches);
