@@ -267,18 +267,8 @@ impl ContactGeometry {
             let deepest = (start..k)
                 .max_by(|&i, &j| overlap[i].1.total_cmp(&overlap[j].1))
                 .map_or(0.5 * (yw_a + yw_b), |i| overlap[i].0);
-            // The chord's ends are on both curves, so the overlap closes within a small
-            // margin; widen it where the crossings' curves part only slowly.
-            let mut margin = END_MARGIN;
-            let region = loop {
-                let r = self.region(&sec, (yw_a, yw_b), deepest, samples, margin)?;
-                let open = r.depth.first().is_some_and(|&h| h > 0.0)
-                    || r.depth.last().is_some_and(|&h| h > 0.0);
-                if !open || margin > 2.0 {
-                    break r;
-                }
-                margin *= 2.0;
-            };
+            let margin = END_MARGIN;
+            let region = self.region(&sec, (yw_a, yw_b), deepest, samples, margin)?;
             // A lens with humps (a valley deeper than half the lower one) is as many
             // patches, each sampled in the tangent plane of its own ends, its valley ends
             // closed: where two lenses merge, each keeps its own plane.
@@ -287,7 +277,7 @@ impl ContactGeometry {
                 regions.push(region);
                 continue;
             }
-            for (ends, valley) in humps {
+            for (ends, _) in humps {
                 let at = |f: &[f64], s: f64| region.at(f, s);
                 // The hump's deepest sample sets its plane.
                 let k0 = ((ends[0] - region.s0) / region.ds).ceil().max(0.0) as usize;
@@ -300,14 +290,7 @@ impl ContactGeometry {
                 let u = [at(&region.rail_y, ends[0]), at(&region.rail_y, ends[1])];
                 let range = (frame.along(sec.rail(u[0]).0), frame.along(sec.rail(u[1]).0));
                 let start = (at(&region.wheel_y, ends[0]), u[0]);
-                let mut hump = self.sample_between(&sec, &frame, range, start, samples, margin)?;
-                for k in 0..hump.depth.len() {
-                    let s = hump.s0 + k as f64 * hump.ds;
-                    if (valley[0] && s < range.0) || (valley[1] && s > range.1) {
-                        hump.depth[k] = hump.depth[k].min(-f64::MIN_POSITIVE);
-                    }
-                }
-                regions.push(hump);
+                regions.push(self.sample_between(&sec, &frame, range, start, samples, margin)?);
             }
         }
         Ok(regions)
@@ -403,6 +386,15 @@ impl ContactGeometry {
             out.wheel_y.push(yw);
             out.rail_y.push(u);
             out.rolling_radius.push(r);
+        }
+        // Outside its ends the region does not overlap: a neighbouring lens (or hump)
+        // that the margin reaches belongs to its own section.
+        let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+        for (k, h) in out.depth.iter_mut().enumerate() {
+            let s = s0 + k as f64 * ds;
+            if s < lo || s > hi {
+                *h = h.min(-f64::MIN_POSITIVE);
+            }
         }
         Ok(out)
     }
