@@ -71,7 +71,7 @@ def test_contact_table_build(benchmark, contact_model):
 
     car = car_model.Car.preset("unpowered")
     wheel = profiles.load("LMA")
-    rounds = iter(range(1_000_000))
+    rounds = iter(range(1, 1_000_000))  # never the unworn profile, which others build
 
     def build():
         k = next(rounds)

@@ -232,3 +232,25 @@ def test_on_worn_like_s1002_the_patches_carry_the_car(s1002):
     assert np.all(r.normal_force[-50:, :, 1] == 0.0)
     with pytest.raises(InvalidArgumentError, match="contact model"):
         vehicle.simulate(car, None, wheel, rail, length=10.0, contact_model="winkler")
+
+
+def test_a_hollow_worn_tread_has_its_patches_everywhere():
+    # The unpowered car's LMA wheel worn 49,500 km (tests/data/README.md): around
+    # y = -1.1 mm a neighbouring lens reached into a section's margin and made it look
+    # open; every shift must solve and carry the wheel load. At -1.1 mm a third, small
+    # lens appears under the load: the carried load jumps there, by 8 N (the nearer side
+    # of the jump is taken), hence 1e-3 rather than the solver's 1e-7.
+    from pathlib import Path
+
+    data = np.loadtxt(
+        Path(__file__).parent / "data" / "worn" / "lma_unpowered_49500km.csv",
+        delimiter=",",
+        skiprows=1,
+    )
+    wheel = Profile(data[:, 0], data[:, 1], "wheel", "worn LMA")
+    rail = profiles.load("60E1")
+    for y in np.arange(-1.3, -0.9, 0.05) * 1e-3:
+        c = nonhertzian.patches(wheel, rail, y, vertical_force=68.75e3, samples=200)
+        for side in (0, 1):
+            carried = sum(p.normal_force * math.cos(p.contact_angle) for p in c.of_side(side))
+            assert carried == pytest.approx(68.75e3, rel=1e-3)
