@@ -9,7 +9,8 @@ exactly, and the tangential problem by FASTSIM strip by strip (the Rust crate
 
 Frames: as :mod:`railwear.geometry` (track Y positive to the left, Z up; wheel and rail
 profile coordinates positive to the field side). Each patch lies in the tangent plane of
-its region: ``s`` runs along it from the region's chord middle, positive to the field
+its region (at the region's deepest point): ``s`` runs along it from that plane's
+origin, positive to the field
 side; ``x`` is the rolling direction; the contact angle is positive towards the flange.
 Creep forces follow :mod:`railwear.contact` (Kalker's frame, forces on the wheel).
 """
@@ -52,9 +53,8 @@ __all__ = [
 
 FloatArray = npt.NDArray[np.float64]
 
-#: Samples across each overlap region. 400 puts the Hertz limit within 0.5 % in force and
-#: pressure maximum (crates/contact, nonhertz tests use 800; tests/test_nonhertzian.py
-#: checks 400 against it).
+#: Samples across each overlap region. At 400 the Hertz limit is within 0.5 % in force and
+#: pressure maximum (tests/test_nonhertzian.py; measured 0.005 %, VALIDATION.md).
 DEFAULT_SAMPLES = 400
 #: FASTSIM cells per strip of a non-Hertzian patch.
 DEFAULT_CELLS = 40
@@ -164,7 +164,8 @@ class Patch(NormalPatch):
     contact_angle
         Angle of the patch's tangent plane, rad, positive towards the flange.
     origin
-        The region chord's middle in the track frame (Y, Z), m; ``s`` runs from it.
+        The tangent plane's origin in the track frame (Y, Z), m, midway between wheel and
+        rail at the region's deepest point; ``s`` runs from it.
 
     """
 

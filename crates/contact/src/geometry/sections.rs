@@ -6,9 +6,9 @@
 //! the cross-section. Pressing the wheelset down by a vertical approach makes the wheel
 //! curve cut into the rail's: each connected range of lateral positions where it lies
 //! below is one region, a lens between the curves' two crossings. The region's tangent
-//! plane is along the chord between the crossings (for a symmetric lens, the common
-//! tangent direction at its deepest point); its overlap h(s) is measured along the normal
-//! of that plane, at points s along it.
+//! plane lies at its deepest point, at the mean of the two surfaces' slope angles there;
+//! its overlap h(s) is measured along the normal of that plane, at points s along it. A
+//! lens with humps is one region per hump, each in the plane of its own deepest point.
 
 use super::*;
 use crate::hertz::{Elastic, HertzShape};
@@ -17,8 +17,8 @@ use crate::nonhertz::{hump_ends, normal_patch, Interpenetration, NormalPatch};
 /// The overlap of one region, sampled across its tangent plane.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RegionSection {
-    /// Lateral coordinate of the first sample along the tangent (m), from the chord's
-    /// middle, positive towards the field side; and the spacing.
+    /// Lateral coordinate of the first sample along the tangent (m), from the plane's
+    /// origin, positive towards the field side; and the spacing.
     pub s0: f64,
     pub ds: f64,
     /// Overlap along the normal, m (positive inside the lens).
@@ -30,7 +30,8 @@ pub struct RegionSection {
     pub rail_y: Vec<f64>,
     /// Rolling radius of the wheel under each sample, m.
     pub rolling_radius: Vec<f64>,
-    /// The chord's middle in the track frame, (Y, Z), m.
+    /// The plane's origin in the track frame, (Y, Z), m: midway between the wheel and
+    /// the rail at the region's deepest point.
     pub origin: [f64; 2],
     /// Angle of the tangent plane, rad: the contact angle, positive towards the flange.
     pub contact_angle: f64,

@@ -30,7 +30,8 @@ use railwear_contact::{
 };
 
 /// Samples across each overlap region of a table entry: the Hertz limit is within
-/// 0.02 % in force and pressure maximum at 200 (tests of `railwear.nonhertzian`).
+/// 0.02 % in force and pressure maximum at 200 (measured, VALIDATION.md; the tests check
+/// 400 at 0.5 %).
 pub const TABLE_SAMPLES: usize = 200;
 
 /// The entries of both wheels of a solved row under `load` per wheel (N).
