@@ -186,9 +186,10 @@ def test_bad_input_is_refused_by_name(s1002):
         nonhertzian.normal_patch(s, depth, 1.0)[0].creep_forces(0.0, 0.0, 0.0, cells=1)
 
 
-def test_on_hertzian_profiles_the_dynamics_run_as_with_hertz():
-    # A 1:40 cone on a 300 mm crown: every patch of the table is a Hertz ellipse, so the
-    # non-Hertzian table must give the Hertz run (a disturbed tangent, all wheels).
+@pytest.fixture(scope="module")
+def hertzian_runs():
+    """The unpowered car on a disturbed tangent with a 1:40 cone on a 300 mm crown, by
+    both contact models: every patch of the table is a Hertz ellipse."""
     from railwear import car_model, vehicle
 
     car = car_model.Car.preset("unpowered")
@@ -204,7 +205,12 @@ def test_on_hertzian_profiles_the_dynamics_run_as_with_hertz():
         )
         for model in ("hertz", "kik-piotrowski")
     }
-    hz, kp = runs["hertz"], runs["kik-piotrowski"]
+    return car, runs["hertz"], runs["kik-piotrowski"]
+
+
+def test_on_hertzian_profiles_the_dynamics_run_as_with_hertz(hertzian_runs):
+    # The non-Hertzian table must give the Hertz run (all wheels).
+    car, hz, kp = hertzian_runs
     scale = float(car.static_wheel_load)
     for name in ("normal_force", "fx", "fy"):
         a, b = getattr(hz, name)[:, :, 0], getattr(kp, name)[:, :, 0]
@@ -214,6 +220,62 @@ def test_on_hertzian_profiles_the_dynamics_run_as_with_hertz():
         np.testing.assert_allclose(b, a, rtol=5e-3)
     lateral = [r.coordinates[:, 1] for r in (hz, kp)]
     assert np.max(np.abs(lateral[0] - lateral[1])) < 0.02 * 2e-3
+    assert hz.patch_shapes is None and kp.patch_shapes is not None
+
+
+@pytest.mark.parametrize("bound", ["parabolic", "elliptic"])
+def test_on_hertzian_profiles_the_wear_on_the_patches_is_the_hertz_wear(hertzian_runs, bound):
+    # The same runs' wear: the Hertz run's on its ellipses, the non-Hertzian run's on its
+    # patches' own strips (each sample's table patch scaled to its load). Claimed: the
+    # volume within 0.5 % and the worn depth within 1 % of its peak (measured 0.05 % and
+    # 0.27 %, both bounds).
+    from railwear import wear
+
+    _, hz, kp = hertzian_runs
+    wheel = cone_wheel()
+
+    def accumulate(r, shapes):
+        keep = r.position > 40.0
+        s = np.interp(r.wheel_y, wheel.y, wheel.arc_length)
+        return wear.accumulate(
+            *(getattr(r, n)[keep] for n in ("normal_force", "a", "b", "xi", "eta", "phi")),
+            s[keep],
+            r.radius[keep],
+            r.speed,
+            dt=float(r.time[1] - r.time[0]),
+            grid=(0.0, 2e-4, 700),
+            lateral_sign=wear.wheel_lateral_sign(8),
+            traction_bound=bound,
+            shapes=r.patch_shapes.table if shapes else None,
+            shape_index=r.patch_shapes.index(r.table_y, r.normal_force)[keep] if shapes else None,
+        )
+
+    e, p = accumulate(hz, False), accumulate(kp, True)
+    assert p.volume == pytest.approx(e.volume, rel=5e-3)
+    assert np.max(np.abs(p.depth - e.depth)) < 1e-2 * e.depth.max()
+    # Without the shapes the same samples wear differently (the patches are used).
+    assert accumulate(kp, False).volume != p.volume
+
+
+def test_bad_patch_shapes_are_refused_by_name(hertzian_runs):
+    from railwear import wear
+
+    _, _, kp = hertzian_runs
+    args = (kp.normal_force[:5], kp.a[:5], kp.b[:5], 0.0, 0.0, 0.0, 0.0, 0.46, 83.3)
+    index = kp.patch_shapes.index(kp.table_y, kp.normal_force)[:5]
+    kw = {"dt": 1e-3, "grid": (-0.02, 2e-4, 200), "shapes": kp.patch_shapes.table}
+    with pytest.raises(InvalidArgumentError, match="shape_index"):
+        wear.accumulate(*args, **kw)
+    with pytest.raises(InvalidArgumentError, match="shape"):
+        wear.accumulate(*args, **kw, shape_index=np.full(index.shape, 10**7))
+    with pytest.raises(InvalidArgumentError, match="integers"):
+        wear.accumulate(*args, **kw, shape_index=index + 0.5)
+    broken = kp.patch_shapes.table.copy()
+    broken[0, 1] = 1.0  # the pressure centre outside its patch
+    with pytest.raises(InvalidArgumentError, match="shape lo"):
+        wear.accumulate(*args, **{**kw, "shapes": broken}, shape_index=index)
+    with pytest.raises(InvalidArgumentError, match="carter"):
+        wear.accumulate(*args, **kw, shape_index=index, slip_model="rigid")
 
 
 def test_on_worn_like_s1002_the_patches_carry_the_car(s1002):
@@ -254,3 +316,26 @@ def test_a_hollow_worn_tread_has_its_patches_everywhere():
         for side in (0, 1):
             carried = sum(p.normal_force * math.cos(p.contact_angle) for p in c.of_side(side))
             assert carried == pytest.approx(68.75e3, rel=1e-3)
+
+
+def test_a_non_hertzian_cycle_step_runs_and_refuses_other_slip_models():
+    # Wiring: one step of the unpowered car on the cases cut to 200 m with the
+    # non-Hertzian contact, its wear on the patches (a smoke test of the chain; the
+    # physics is checked above and measured over the full cycle in VALIDATION.md).
+    from concurrent.futures import ThreadPoolExecutor
+
+    from railwear import config, cycle
+
+    cfg = config.Cycle(
+        cars=("unpowered",),
+        total_distance=1500e3,
+        numerics=config.Numerics(case_length=200.0),
+        contact_model="kik-piotrowski",
+    )
+    with ThreadPoolExecutor(2) as pool:
+        r = cycle.run_cycle(cfg, None, executor=pool, progress=False)
+    depth = r.total_depth("unpowered")
+    assert np.all(np.isfinite(depth)) and depth.max() > 0
+    rigid = cfg.updated({"wear.slip_model": "rigid"})
+    with pytest.raises(InvalidArgumentError, match="wear.slip_model"):
+        rigid.validate()

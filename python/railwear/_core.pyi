@@ -212,6 +212,7 @@ def car_simulate(
 # Wear (crates/railwear-py/src/wear.rs)
 WHEEL_HARDNESS: float
 STEEL_DENSITY: float
+SHAPE_NODES: int
 
 def wear_patch(
     a: float,
@@ -263,6 +264,8 @@ def wear_accumulate(
     s0: float,
     ds: float,
     n: int,
+    shapes: _F | None = None,
+    shape_index: npt.NDArray[np.int64] | None = None,
 ) -> tuple[_F, _WearTotals]: ...
 def wear_coefficient(
     pressure: _F,

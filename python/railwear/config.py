@@ -262,7 +262,9 @@ class Cycle:
         The wheel-rail normal contact in the dynamics: ``"hertz"`` (the paper's: a Hertz
         ellipse at each rigid contact point) or ``"kik-piotrowski"`` (the non-Hertzian
         patches of the profiles' overlap, :mod:`railwear.nonhertzian`; see
-        :func:`railwear.vehicle.simulate`).
+        :func:`railwear.vehicle.simulate`). With the non-Hertzian model the wear also runs
+        on each sample's own patch (its strips, :class:`railwear.vehicle.PatchShapes`),
+        with the ``"carter"`` slip model.
     speed
         Running speed, m/s (paper: 300 km/h).
     total_distance
@@ -470,6 +472,13 @@ class Cycle:
         _choice("contact_model", self.contact_model, vehicle.CONTACT_MODELS)
         _choice("track.spectrum", tr.spectrum, tuple(sorted(SPECTRA)))
         _choice("wear.slip_model", wm.slip_model, ("carter", "rigid", "local", "rigid-sliding"))
+        if self.contact_model != "hertz" and wm.slip_model != "carter":
+            raise InvalidArgumentError(
+                f"`wear.slip_model` {wm.slip_model!r} reads FASTSIM's cells on a Hertz "
+                f"ellipse; with `contact_model` {self.contact_model!r} the wear runs on each "
+                'non-elliptic patch and takes "carter"',
+                argument="wear.slip_model",
+            )
         _choice("wear.law", wm.law, ("archard", "t-gamma"))
         _choice("wear.coefficients", wm.coefficients, ("paper", "lower", "upper"))
         msd = nu.max_step_depth

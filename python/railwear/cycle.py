@@ -121,6 +121,10 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
 
     law = cfg.wear.wear_law()
     regions = 4 if cfg.wear.law == "archard" else 0
+    # Non-Hertzian contact: each sample wears on its own patch (the table's, scaled).
+    shape_index = (
+        None if r.patch_shapes is None else r.patch_shapes.index(r.table_y, r.normal_force)
+    )
 
     def rate(mask: npt.NDArray[np.bool_]) -> FloatArray:
         """Wear per metre of running on the samples of ``mask``, averaged over the wheels.
@@ -149,6 +153,8 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             hardness=cfg.wear.hardness,
             friction=cfg.track.friction,
             slip_model=cast(wear.SlipModel, cfg.wear.slip_model),  # checked by validate
+            shapes=None if r.patch_shapes is None else r.patch_shapes.table,
+            shape_index=None if shape_index is None else shape_index[mask],
         )
         depths = np.vstack([cfg.wear.scale * np.asarray(w.depth), w.region_depth[:regions]])
         return depths / (distance * wheels)

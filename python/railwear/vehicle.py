@@ -43,11 +43,13 @@ if TYPE_CHECKING:
 __all__ = [
     "DEFAULT_OUTPUT_RATE",
     "FRICTION",
+    "PatchShapes",
     "VehicleResult",
     "simulate",
 ]
 
 FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.int64]
 #: The contact models of the contact table (see :func:`simulate`).
 ContactModel = Literal["hertz", "kik-piotrowski"]
 CONTACT_MODELS: tuple[ContactModel, ...] = ("hertz", "kik-piotrowski")
@@ -78,6 +80,56 @@ QUOTIENT_LIMIT = 0.8
 
 
 @dataclass(frozen=True)
+class PatchShapes:
+    """The non-Hertzian patches of a run's contact table, as the wear reads them.
+
+    The table holds, for each of its rows (lateral displacements of the wheelset from
+    its rail), each side and each contact slot, the patch solved under the car's static
+    wheel load; :func:`railwear.wear.accumulate` scales a sample's patch to its normal
+    force as a Hertz patch scales (lengths and pressure as N^(1/3)).
+
+    Attributes
+    ----------
+    y0, dy, rows
+        The table's first lateral displacement (m), its step (m) and its number of rows.
+    table
+        Shape ``(rows * 4, 4 + 2 * SHAPE_NODES)``, ordered ``[row][side][slot]``: the
+        patch's load (N; 0 where the row has no such contact), its lateral extent ``lo``,
+        ``hi`` from its pressure centre along the wheel profile (m, positive to the field
+        side), its area (m**2), then its strips' half-lengths (m) and peak pressures (Pa)
+        at ``SHAPE_NODES`` equally spaced nodes from ``lo`` to ``hi``.
+
+    """
+
+    y0: float
+    dy: float
+    rows: int
+    table: FloatArray
+
+    def index(self, table_y: FloatArray, normal_force: FloatArray) -> IntArray:
+        """Return the row of ``table`` of each contact sample, -1 where out of contact.
+
+        Parameters
+        ----------
+        table_y, normal_force
+            :attr:`VehicleResult.table_y` and :attr:`VehicleResult.normal_force`, shape
+            ``(n, wheels, 2)`` (wheel ``2 w`` left, ``2 w + 1`` right).
+
+        Returns
+        -------
+        numpy.ndarray
+            int64, the shape of ``normal_force``: the nearest table row's patch of the
+            sample's side and slot.
+
+        """
+        _, wheels, slots = normal_force.shape
+        row = np.clip(np.rint((table_y - self.y0) / self.dy), 0, self.rows - 1).astype(np.int64)
+        side = (np.arange(wheels) % 2).reshape(1, wheels, 1)
+        slot = np.arange(slots).reshape(1, 1, slots)
+        return np.where(normal_force > 0, (row * 2 + side) * 2 + slot, -1)
+
+
+@dataclass(frozen=True)
 class VehicleResult:
     """Histories of a run, one entry per output sample.
 
@@ -101,6 +153,12 @@ class VehicleResult:
     track_fx, track_fy, track_fz
         The whole contact force on the wheel (creep forces and normal force) in track
         axes, N: the lateral and vertical forces Y and Q of the derailment quotient.
+    table_y
+        Lateral displacement of the wheelset from the wheel's rail at which the contact
+        table was read, m (0 out of contact).
+    patch_shapes
+        The contact table's non-Hertzian patches (:class:`PatchShapes`); None for
+        ``contact_model="hertz"``.
     coordinates
         Generalised positions of all bodies (shape (n, dof)).
     bodies, body_kinds
@@ -140,6 +198,8 @@ class VehicleResult:
     track_fx: FloatArray
     track_fy: FloatArray
     track_fz: FloatArray
+    table_y: FloatArray
+    patch_shapes: PatchShapes | None
     coordinates: FloatArray
     bodies: tuple[str, ...]
     body_kinds: tuple[str, ...]
@@ -386,9 +446,12 @@ def simulate(
     per.update(
         {name: np.ascontiguousarray(gear[..., k]) for k, name in enumerate(_core.GEAR_FIELDS)}
     )
+    y0, dy, rows = d["table_rows"]
+    shapes = d["shapes"]
     return VehicleResult(
         time=d["time"],
         position=d["position"],
+        patch_shapes=PatchShapes(float(y0), float(dy), int(rows), shapes) if shapes.size else None,
         speed=v,
         time_step=step,
         coordinates=d["coordinates"],

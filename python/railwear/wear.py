@@ -476,6 +476,8 @@ def accumulate(
     ny: int = DEFAULT_GRID,
     traction_bound: TractionBound = "parabolic",
     slip_model: SlipModel = "carter",
+    shapes: ArrayLike | None = None,
+    shape_index: ArrayLike | None = None,
 ) -> WearResult:
     """Accumulate the wear of many contact samples on the wheel profile.
 
@@ -510,6 +512,15 @@ def accumulate(
         A :class:`JendelMap` (default :meth:`JendelMap.paper`) or ``"t-gamma"``.
     hardness, friction, shear_modulus, poisson, nx, ny, traction_bound, slip_model
         As for :func:`patch_wear`.
+    shapes, shape_index
+        Non-elliptic patches (:attr:`railwear.vehicle.PatchShapes.table` and
+        :meth:`~railwear.vehicle.PatchShapes.index`): a sample whose index is a row of
+        ``shapes`` (not -1) wears on that patch, scaled to its normal force, in ``ny``
+        strips across it (its pressure centre at ``profile_position``; ``a`` and ``b``
+        are then only checked). Such samples take the ``"carter"`` slip model; along
+        each strip FASTSIM's bound has the shape of ``traction_bound`` and carries
+        ``friction`` times the strip's load (for ``"elliptic"`` it is ``friction`` times
+        the pressure).
 
     Returns
     -------
@@ -535,10 +546,12 @@ def accumulate(
         radius=radius,
         dt=dt,
         lateral_sign=lateral_sign,
+        **({} if shape_index is None else {"shape_index": shape_index}),
     )
+    table, index = _shapes(shapes, arrs[11:])
     try:
         depth, totals = _core.wear_accumulate(
-            *_eleven(arrs),
+            *_eleven(arrs[:11]),
             _scalar("friction", friction),
             _scalar("shear_modulus", shear_modulus),
             _scalar("poisson", poisson),
@@ -551,6 +564,8 @@ def accumulate(
             _scalar("s0", g.s0),
             _scalar("ds", g.ds),
             _profile_points(g.n),
+            table,
+            index,
         )
     except InvalidArgumentError as exc:
         raise _renamed(exc) from None
@@ -581,6 +596,26 @@ def _renamed(exc: InvalidArgumentError) -> InvalidArgumentError:
         return exc
     message = str(exc).replace(f"`{exc.argument}`", f"`{name}`")
     return InvalidArgumentError(message, argument=name, index=exc.index, value=exc.value)
+
+
+def _shapes(
+    shapes: ArrayLike | None, index: list[FloatArray]
+) -> tuple[FloatArray | None, npt.NDArray[np.int64] | None]:
+    """Return the shape table flattened and the samples' rows as int64 (both or neither)."""
+    if (shapes is None) != (not index):
+        raise InvalidArgumentError("`shapes` and `shape_index` go together", argument="shape_index")
+    if shapes is None:
+        return None, None
+    table = np.ascontiguousarray(np.asarray(shapes, dtype=np.float64))
+    row = 4 + 2 * _core.SHAPE_NODES
+    if table.ndim != 2 or table.shape[1] != row:
+        raise InvalidArgumentError(
+            f"`shapes` must have shape (rows, {row}), not {table.shape}", argument="shapes"
+        )
+    rows = index[0]
+    if not np.all(np.isfinite(rows) & (rows == np.rint(rows))):
+        raise InvalidArgumentError("`shape_index` must hold integers", argument="shape_index")
+    return table.ravel(), np.ascontiguousarray(rows.astype(np.int64))
 
 
 def _profile_grid(grid: object) -> ProfileGrid:

@@ -69,6 +69,7 @@ fn bench(c: &mut Criterion) {
         radius: &r,
         duration: &dt,
         lateral_sign: &sign,
+        shapes: None,
     };
     let grid = ProfileGrid {
         s0: -0.03,

@@ -307,6 +307,7 @@ fn accumulate_conserves_and_names_bad_entries() {
         radius: &r,
         duration: &dt,
         lateral_sign: &sign,
+        shapes: None,
     };
     let set = settings(WearLaw::default(), 20, 20);
     let g = ProfileGrid {

@@ -8,6 +8,7 @@ use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use railwear_contact::hertz::{STEEL_POISSON, STEEL_YOUNG};
+use railwear_contact::wear::SHAPE_ROW;
 use railwear_contact::Mounting;
 use railwear_gear::{Coupling, SpeedController, TractionMotor};
 use railwear_vehicle::car::{BodyKind, CarModel, Element, Point};
@@ -339,6 +340,10 @@ fn car_render(text: &str, file: &str, parameters: &Bound<'_, PyDict>) -> PyResul
         .map_err(|e| car_file_error(py, e))
 }
 
+/// A run's history, degrees of freedom, contact-table rows (first y, step, count) and
+/// flattened patch shapes.
+type RunOutput = (CarHistory, usize, (f64, f64, usize), Vec<f64>);
+
 /// Runs the car of the car file `text` on a track; returns a dict of arrays (contacts
 /// shaped (samples, wheels, 2, fields), coordinates (samples, dof)).
 #[pyfunction]
@@ -434,7 +439,7 @@ fn car_simulate<'py>(
         irr[k] = slice(py, names[k], a)?.to_vec();
     }
     let hist = py
-        .detach(|| -> Result<(CarHistory, usize), VehicleError> {
+        .detach(|| -> Result<RunOutput, VehicleError> {
             let table = ContactTable::build(
                 (wy, wz),
                 (ry, rz),
@@ -444,6 +449,8 @@ fn car_simulate<'py>(
                 STEEL_POISSON,
                 contact_model,
             )?;
+            let rows = table.rows();
+            let shapes: Vec<f64> = table.shapes().iter().flat_map(|s| s.to_row()).collect();
             let track = Track::new(track_s0, track_ds, kappa, phi, irr_s0, irr_ds, irr)?;
             let law = ContactLaw {
                 mu,
@@ -468,10 +475,10 @@ fn car_simulate<'py>(
                 integration,
                 limits,
             )?;
-            Ok((h, model.dof()))
+            Ok((h, model.dof(), rows, shapes))
         })
         .map_err(|e| vehicle_error(py, e))?;
-    let (h, dof) = hist;
+    let (h, dof, rows, shapes) = hist;
     let n = h.time.len();
     let out = PyDict::new(py);
     out.set_item("time", PyArray1::from_vec(py, h.time))?;
@@ -494,6 +501,13 @@ fn car_simulate<'py>(
     out.set_item(
         "coordinates",
         PyArray1::from_vec(py, h.coordinates).reshape([n, dof])?,
+    )?;
+    // The contact table's rows and (non-Hertzian) patch shapes, [row][side][contact].
+    out.set_item("table_rows", (rows.0, rows.1, rows.2))?;
+    let n_shapes = shapes.len() / SHAPE_ROW;
+    out.set_item(
+        "shapes",
+        PyArray1::from_vec(py, shapes).reshape([n_shapes, SHAPE_ROW])?,
     )?;
     Ok(out)
 }

@@ -8,7 +8,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use railwear_contact::wear::{
     patch_wear, usfd_wear_rate as usfd, wear_accumulate as accumulate, JendelMap, PatchSample,
-    ProfileGrid, SlipModel, WearLaw, WearSamples, WearSettings, STEEL_DENSITY, WHEEL_HARDNESS,
+    PatchShape, ProfileGrid, ShapeSamples, SlipModel, WearLaw, WearSamples, WearSettings,
+    SHAPE_NODES, SHAPE_ROW, STEEL_DENSITY, WHEEL_HARDNESS,
 };
 use railwear_contact::{error::at_index, ContactError, Grid};
 
@@ -166,7 +167,7 @@ fn wear_patch<'py>(
 #[pyfunction]
 #[pyo3(signature = (normal_force, a, b, xi, eta, phi, speed, position, radius, duration,
     lateral_sign, mu, shear_modulus, poisson, nx, ny, traction_bound, hardness, slip_model, law, k,
-    pressure_ratio, v1, v2, s0, ds, n))]
+    pressure_ratio, v1, v2, s0, ds, n, shapes=None, shape_index=None))]
 #[allow(clippy::too_many_arguments)]
 fn wear_accumulate<'py>(
     py: Python<'py>,
@@ -197,8 +198,46 @@ fn wear_accumulate<'py>(
     s0: f64,
     ds: f64,
     n: i64,
+    shapes: Option<PyReadonlyArray1<'py, f64>>,
+    shape_index: Option<PyReadonlyArray1<'py, i64>>,
 ) -> PyResult<(Arr1<'py>, Bound<'py, PyDict>)> {
     let law = law_from(py, law, k, pressure_ratio, v1, v2)?;
+    // The shape table: rows of SHAPE_ROW values, flattened; each row checked.
+    let table: Vec<PatchShape> = match &shapes {
+        None => Vec::new(),
+        Some(a) => {
+            let flat = slice(py, "shapes", a)?;
+            if flat.len() % SHAPE_ROW != 0 {
+                return Err(argument_error(
+                    py,
+                    "shapes",
+                    format!("`shapes` must hold rows of {SHAPE_ROW} values"),
+                ));
+            }
+            flat.chunks(SHAPE_ROW)
+                .enumerate()
+                .map(|(i, row)| PatchShape::from_row(row).map_err(|e| at_index(e, i)))
+                .collect::<Result<_, _>>()
+                .map_err(|e| contact_error(py, e))?
+        }
+    };
+    let index = match &shape_index {
+        None if shapes.is_some() => {
+            return Err(argument_error(
+                py,
+                "shape_index",
+                "`shapes` needs `shape_index`".to_string(),
+            ))
+        }
+        None => None,
+        Some(a) => Some(a.as_slice().map_err(|_| {
+            argument_error(
+                py,
+                "shape_index",
+                "`shape_index` must be a contiguous int64 array".to_string(),
+            )
+        })?),
+    };
     let set = settings_from(
         py,
         mu,
@@ -233,6 +272,10 @@ fn wear_accumulate<'py>(
         radius: slice(py, "radius", &radius)?,
         duration: slice(py, "duration", &duration)?,
         lateral_sign: slice(py, "lateral_sign", &lateral_sign)?,
+        shapes: index.map(|index| ShapeSamples {
+            table: &table,
+            index,
+        }),
     };
     let acc = py
         .detach(|| accumulate(&samples, &set, &grid))
@@ -362,6 +405,7 @@ fn wear_map_preset(py: Python<'_>, name: &str) -> PyResult<([f64; 4], f64, f64, 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("WHEEL_HARDNESS", WHEEL_HARDNESS)?;
     m.add("STEEL_DENSITY", STEEL_DENSITY)?;
+    m.add("SHAPE_NODES", SHAPE_NODES)?;
     m.add_function(wrap_pyfunction!(wear_patch, m)?)?;
     m.add_function(wrap_pyfunction!(wear_accumulate, m)?)?;
     m.add_function(wrap_pyfunction!(wear_coefficient, m)?)?;

@@ -5,7 +5,7 @@ use crate::wheelrail::ContactState;
 use crate::{Rk4, System, VehicleError};
 
 /// Quantities recorded per wheel and contact at every output sample.
-pub const CONTACT_FIELDS: [&str; 15] = [
+pub const CONTACT_FIELDS: [&str; 16] = [
     "normal_force",
     "a",
     "b",
@@ -21,6 +21,7 @@ pub const CONTACT_FIELDS: [&str; 15] = [
     "track_fx",
     "track_fy",
     "track_fz",
+    "table_y",
 ];
 
 /// Quantities recorded per drive (motor car) at every output sample.
@@ -115,10 +116,10 @@ pub struct CarHistory {
     pub n_dof: usize,
 }
 
-fn fields(c: &ContactState) -> [f64; 15] {
+fn fields(c: &ContactState) -> [f64; 16] {
     [
         c.normal, c.a, c.b, c.xi, c.eta, c.phi, c.fx, c.fy, c.mz, c.wheel_y, c.radius, c.angle,
-        c.force[0], c.force[1], c.force[2],
+        c.force[0], c.force[1], c.force[2], c.table_y,
     ]
 }
 

@@ -56,8 +56,11 @@ pub struct NormalPatch {
     pub approach: f64,
     /// Pressure-weighted lateral centre, m: the patch's reference point.
     pub centre: f64,
-    /// Lateral extent of the patch, m (from its first to its last strip's edge).
+    /// Lateral extent of the patch, m: from `left` to `left + width`, the virtual
+    /// overlap's outermost zero crossings (or a hump's valley end).
     pub width: f64,
+    /// Lower lateral edge of the patch, m (tangent-plane coordinate).
+    pub left: f64,
     /// The equivalent Hertz problem of the region.
     pub equivalent: EquivalentEllipse,
 }
@@ -376,6 +379,7 @@ fn hump_patch(
     strips.area = area;
     strips.centre = moment / force;
     strips.width = right - left;
+    strips.left = left;
     Ok(strips)
 }
 

@@ -72,6 +72,22 @@ pub struct WearSamples<'a> {
     /// Orientation of the contact frame's y axis along the profile coordinate: +1 or -1.
     /// Strip j sits at `s_c + lateral_sign * y_j`.
     pub lateral_sign: &'a [f64],
+    /// Non-elliptic patches: the samples that carry one take its strips instead of the
+    /// ellipse (a, b).
+    pub shapes: Option<ShapeSamples<'a>>,
+}
+
+/// The non-elliptic patches of [`WearSamples`]: a table of shapes and, per sample, the
+/// row of its shape (-1: the sample's ellipse). A sample with a shape is placed with its
+/// pressure centre at `position` and its strips at `position + offset` (the shape's
+/// offsets along the profile, scaled to the sample's normal force); `a` and `b` are then
+/// only checked.
+#[derive(Debug, Clone, Copy)]
+pub struct ShapeSamples<'a> {
+    /// The shapes (each validated).
+    pub table: &'a [PatchShape],
+    /// Row of each sample's shape in `table`, or -1.
+    pub index: &'a [i64],
 }
 
 impl WearSamples<'_> {
@@ -98,6 +114,7 @@ impl WearSamples<'_> {
             ("radius", self.radius.len()),
             ("duration", self.duration.len()),
             ("lateral_sign", self.lateral_sign.len()),
+            ("shape", self.shapes.map_or(n, |s| s.index.len())),
         ] {
             if found != n {
                 return Err(ContactError::LengthMismatch {
@@ -108,6 +125,13 @@ impl WearSamples<'_> {
             }
         }
         Ok(())
+    }
+
+    /// The shape of sample `k`, if it has one.
+    #[inline]
+    fn shape(&self, k: usize) -> Option<&PatchShape> {
+        let s = self.shapes?;
+        usize::try_from(s.index[k]).ok().map(|i| &s.table[i])
     }
 
     fn sample(&self, k: usize) -> PatchSample {
@@ -159,6 +183,31 @@ impl WearSamples<'_> {
                 value: sign,
                 reason: "must be +1 or -1",
             });
+        }
+        if let Some(s) = self.shapes {
+            let i = s.index[k];
+            if i < -1 || i >= s.table.len() as i64 {
+                return Err(ContactError::InvalidArgument {
+                    name: "shape",
+                    value: i as f64,
+                    reason: "must be -1 (the ellipse) or a row of the shape table",
+                });
+            }
+            if n > 0.0 && i >= 0 && s.table[i as usize].load == 0.0 {
+                return Err(ContactError::InvalidArgument {
+                    name: "shape",
+                    value: i as f64,
+                    reason: "a sample in contact names a shape row without a patch",
+                });
+            }
+            if n > 0.0 && i >= 0 && set.slip_model != SlipModel::Carter {
+                return Err(ContactError::InvalidArgument {
+                    name: "slip_model",
+                    value: i as f64,
+                    reason: "non-elliptic patches take the carter slip model only (the \
+                             others read FASTSIM's cells on the Hertz ellipse)",
+                });
+            }
         }
         if n > 0.0 {
             problem(&self.sample(k), set)?;
@@ -284,6 +333,11 @@ pub fn wear_accumulate(
     settings.validate()?;
     grid.validate()?;
     samples.check_lengths()?;
+    if let Some(s) = samples.shapes {
+        for (i, shape) in s.table.iter().enumerate() {
+            shape.validate().map_err(|e| at_index(e, i))?;
+        }
+    }
     let n = samples.len();
     if let Some(k) = (0..n)
         .into_par_iter()
@@ -350,16 +404,28 @@ fn accumulate_one(
         return Ok(());
     }
     let s = samples.sample(k);
-    let p = problem(&s, set).map_err(|e| at_index(e, k))?;
-    let t = patch_into(&p, s.speed, set, quad, &mut task.scratch)?;
+    let sign = samples.lateral_sign[k];
+    let shape = samples.shape(k);
+    let (p, t, dy) = match shape {
+        None => {
+            let p = problem(&s, set).map_err(|e| at_index(e, k))?;
+            let t = patch_into(&p, s.speed, set, quad, &mut task.scratch)?;
+            (p, t, 2.0 * p.b / set.grid.ny as f64)
+        }
+        Some(shape) => {
+            let (p, width) = shape_problem(shape, &s, sign, set, &mut task.scratch)
+                .map_err(|e| at_index(e, k))?;
+            let t = shape_into(&p, width, s.speed, set, quad, &mut task.scratch)
+                .map_err(|e| at_index(e, k))?;
+            (p, t, width)
+        }
+    };
     let dt = samples.duration[k];
     let radius = samples.radius[k];
     let circumference = 2.0 * PI * radius;
     let rolled = s.speed * dt; // tread length passing the contact during dt, m
     let fraction = rolled / circumference; // of the circumference
     let ny = set.grid.ny;
-    let dy = 2.0 * p.b / ny as f64;
-    let sign = samples.lateral_sign[k];
     let sc = samples.position[k];
     let acc = &mut task.acc;
     let mut off = 0.0;
@@ -369,8 +435,10 @@ fn accumulate_one(
         if d == 0.0 && strip.iter().all(|&w| w == 0.0) {
             continue;
         }
-        let y = p.b * (-1.0 + (2 * j + 1) as f64 / ny as f64);
-        let centre = sc + sign * y;
+        let centre = match shape {
+            None => sc + sign * p.b * (-1.0 + (2 * j + 1) as f64 / ny as f64),
+            Some(_) => sc + task.scratch.offset[j],
+        };
         // Mean depth increment x strip width, m².
         let amount = d * fraction * dy;
         let (lo, hi) = (centre - 0.5 * dy, centre + 0.5 * dy);

@@ -40,10 +40,6 @@ pub(super) fn carter_into(
         // creepage feeds energy into the patch a strip's share can be negative: it wears
         // nothing.
         let e = (work[j] / dy).max(0.0);
-        let WearLaw::Archard(map) = set.law else {
-            depth[j] = e; // T-gamma: spread by frictional work (`finish`)
-            continue;
-        };
         let sq = quad.sqrt_qy[j];
         let strip = CarterStrip {
             half_length: p.a * sq,
@@ -52,26 +48,43 @@ pub(super) fn carter_into(
             slope: (0.0, p.phi),
             lateral_scale: quad.lateral_scale[j],
         };
-        // Archard's depth with K = 1 per region: the frictional work e over μ H, shared out
-        // as the strip's 2-D solution does its work.
-        let shares = carter_strip(
-            &strip,
-            p.mu,
-            set.shear_modulus,
-            set.poisson,
-            speed,
-            &map,
-            set.hardness,
-        );
-        let mut d = 0.0;
-        for (r, share) in shares.iter().enumerate() {
-            // Pa m: `finish` divides by H.
-            strip_regions[r] = e / p.mu * share;
-            d += map.k[r] * strip_regions[r];
-        }
-        depth[j] = d;
+        depth[j] = strip_depth(&strip, e, p.mu, speed, set, strip_regions);
     }
     Ok(forces)
+}
+
+/// One strip's passage depth times H (Pa m; `finish` divides by H) from its frictional
+/// work per unit area `e` (N/m), with Archard's depth per region of the map with K = 1
+/// into `regions` (left untouched for T-gamma, whose depth is `e` itself, spread by
+/// frictional work in `finish`).
+pub(super) fn strip_depth(
+    strip: &CarterStrip,
+    e: f64,
+    mu: f64,
+    speed: f64,
+    set: &WearSettings,
+    regions: &mut [f64],
+) -> f64 {
+    let WearLaw::Archard(map) = set.law else {
+        return e;
+    };
+    // Archard's depth with K = 1 per region: the frictional work e over μ H, shared out
+    // as the strip's 2-D solution does its work.
+    let shares = carter_strip(
+        strip,
+        mu,
+        set.shear_modulus,
+        set.poisson,
+        speed,
+        &map,
+        set.hardness,
+    );
+    let mut d = 0.0;
+    for (r, share) in shares.iter().enumerate() {
+        regions[r] = e / mu * share;
+        d += map.k[r] * regions[r];
+    }
+    d
 }
 
 /// One strip of the patch for [`carter_strip`].

@@ -52,6 +52,7 @@
 //!   them and the split of their work over the map's regions;
 //! - `fastsim_slip`: the models that read FASTSIM's own slip field;
 //! - `carter`: the default model, each strip's exact 2-D solution ([`carter_strip`]);
+//! - `shape`: the same kernel on a non-elliptic patch's own strips ([`PatchShape`]);
 //! - `accumulate`: many samples on the wheel profile ([`wear_accumulate`]).
 
 use crate::error::{at_index, finite, poisson, positive, ContactError, Result};
@@ -65,17 +66,20 @@ mod fastsim_slip;
 mod law;
 mod patch;
 mod quadrature;
+mod shape;
 
-pub use accumulate::{wear_accumulate, ProfileGrid, WearAccumulation, WearSamples};
-use carter::carter_into;
+pub use accumulate::{wear_accumulate, ProfileGrid, ShapeSamples, WearAccumulation, WearSamples};
+use carter::{carter_into, strip_depth};
 pub use carter::{carter_strip, CarterStrip};
 use fastsim_slip::fastsim_slip_into;
 pub use law::{patch_energy, usfd_wear_rate, JendelMap, WearLaw};
-use patch::{patch_into, problem, Scratch};
+use patch::{finish, patch_into, problem, PatchTotals, Scratch};
 pub use patch::{
     patch_wear, PatchSample, PatchWear, SlipModel, WearSettings, CARTER_LATERAL_EXPONENT,
 };
-use quadrature::{deposit_regions, onset_fraction, Quadrature, TAIL_STEPS};
+use quadrature::{bound_shape_at, deposit_regions, onset_fraction, Quadrature, TAIL_STEPS};
+use shape::{shape_into, shape_problem};
+pub use shape::{PatchShape, SHAPE_NODES, SHAPE_ROW};
 
 /// Pascals per Brinell hardness number: HB is a load in kgf per mm² of indentation, and
 /// 1 kgf/mm² = 9.80665 N / 1e-6 m² = 9.80665e6 Pa.

@@ -161,6 +161,11 @@ pub(super) struct Scratch {
     pub(super) regions: Vec<f64>,
     /// Per-strip frictional work of FASTSIM's tractions, `-Σ_i (p_i · w_i) dA_i` (J/m).
     pub(super) work: Vec<f64>,
+    /// A non-elliptic patch's strips (`shape`): their geometry, peak pressures and
+    /// lateral offsets along the profile from the pressure centre.
+    pub(super) strips: Vec<crate::fastsim::Strip>,
+    pub(super) pressure: Vec<f64>,
+    pub(super) offset: Vec<f64>,
 }
 
 impl Scratch {
@@ -175,6 +180,9 @@ impl Scratch {
             tail_slip: vec![false; grid.ny],
             regions: vec![0.0; 4 * grid.ny],
             work: vec![0.0; grid.ny],
+            strips: vec![crate::fastsim::Strip::default(); grid.ny],
+            pressure: vec![0.0; grid.ny],
+            offset: vec![0.0; grid.ny],
         }
     }
 }
@@ -196,8 +204,9 @@ pub(super) fn patch_into(
 }
 
 /// Depths from Pa m to m (Archard), or the USFD volume spread over the strips (T-gamma);
-/// the patch's totals.
-fn finish(
+/// the patch's totals. The strips are `quad.ny` of width `2 p.b / ny` (so a non-elliptic
+/// patch's problem has the ellipse of its width).
+pub(super) fn finish(
     p: &Problem,
     set: &WearSettings,
     quad: &Quadrature,

@@ -61,6 +61,9 @@ pub struct ContactState {
     pub force: [f64; 3],
     /// Moment on the wheelset about its centre in track axes (N m).
     pub moment: [f64; 3],
+    /// Lateral displacement of the wheelset from this wheel's rail at which the contact
+    /// table was read (m): the row of the contact's patch in [`ContactTable::shapes`].
+    pub table_y: f64,
 }
 
 /// Kinematic state of a wheelset for the contact evaluation, in the track frame at the
@@ -140,6 +143,7 @@ pub fn wheel_contacts(
             continue;
         }
         out[c] = one_contact(fields, dv, creep, law, side, k, tilt)?;
+        out[c].table_y = y_rel;
     }
     Ok(Some(out))
 }
@@ -230,6 +234,7 @@ fn one_contact(
             m[1] + cf.mz * nrm[1],
             m[2] + cf.mz * nrm[2],
         ],
+        table_y: 0.0,
     })
 }
 

@@ -25,6 +25,7 @@ use super::table::{
     Entries, FIELDS, F_A, F_ARM, F_B, F_C, F_C11, F_C22, F_C23, F_GAMMA, F_GAP, F_H, F_R, F_WY,
 };
 use railwear_contact::nonhertz::flexibility_ellipse;
+use railwear_contact::wear::PatchShape;
 use railwear_contact::{
     kalker_coefficients, ContactGeometry, Elastic, SectionPatch, WheelsetContact,
 };
@@ -34,15 +35,20 @@ use railwear_contact::{
 /// 400 at 0.5 %).
 pub const TABLE_SAMPLES: usize = 200;
 
-/// The entries of both wheels of a solved row under `load` per wheel (N).
+/// Patch shapes of one row, [side][contact], for the wear (no patch: load 0).
+pub(super) type Shapes = [[PatchShape; 2]; 2];
+
+/// The entries of both wheels of a solved row under `load` per wheel (N), with their
+/// patches' shapes.
 pub(super) fn entries(
     geom: &ContactGeometry,
     row: &WheelsetContact,
     load: f64,
     poisson: f64,
     elastic: &Elastic,
-) -> Result<Entries, String> {
+) -> Result<(Entries, Shapes), String> {
     let mut e: Entries = [[[0.0; FIELDS]; 2]; 2];
+    let mut shapes: Shapes = Default::default();
     for (side, per_side) in e.iter_mut().enumerate() {
         let (dz, mut patches) = geom
             .patches_at_load(row, side, load, TABLE_SAMPLES, elastic)
@@ -64,8 +70,12 @@ pub(super) fn entries(
             .into_iter()
             .max_by(|a, b| a.patch.normal_force.total_cmp(&b.patch.normal_force));
         per_side[0] = entry(row, side, dz, &primary, poisson)?;
+        shapes[side][0] = shape(&primary)?;
         per_side[1] = match second {
-            Some(sp) => entry(row, side, dz, &sp, poisson)?,
+            Some(sp) => {
+                shapes[side][1] = shape(&sp)?;
+                entry(row, side, dz, &sp, poisson)?
+            }
             None => {
                 let mut none = [0.0; FIELDS];
                 none[F_GAP] = f64::INFINITY;
@@ -73,7 +83,14 @@ pub(super) fn entries(
             }
         };
     }
-    Ok(e)
+    Ok((e, shapes))
+}
+
+/// The shape of one patch along its wheel's profile coordinate.
+fn shape(sp: &SectionPatch) -> Result<PatchShape, String> {
+    let w = &sp.section.wheel_y;
+    let direction = if w[w.len() - 1] >= w[0] { 1.0 } else { -1.0 };
+    PatchShape::from_patch(&sp.patch, direction).map_err(|e| format!("patch shape: {e}"))
 }
 
 /// The fields of one patch found at vertical approach `dz`.

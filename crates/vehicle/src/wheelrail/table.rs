@@ -3,6 +3,7 @@
 
 use super::nonhertzian;
 use super::*;
+use railwear_contact::wear::PatchShape;
 use railwear_contact::{
     kalker_coefficients, ContactGeometry, Elastic, HertzShape, Mounting, WheelsetContact,
 };
@@ -65,6 +66,9 @@ pub struct ContactTable {
     /// [side][contact] -> n * FIELDS values.
     data: [[Vec<f64>; 2]; 2],
     nominal_radius: f64,
+    /// The non-Hertzian patches' shapes at the reference load, row-major
+    /// ([row][side][contact]); empty for Hertz.
+    shapes: Vec<PatchShape>,
 }
 
 impl ContactTable {
@@ -200,59 +204,66 @@ impl ContactTable {
         let elastic = Elastic::default();
         // Entries row by row; the non-Hertzian ones in parallel (a patch solve per wheel
         // and row), over the contiguous range around the centre where they solve.
-        let (rows, entries): (Vec<WheelsetContact>, Vec<Entries>) = match model {
-            ContactModel::Hertz => {
-                let e = rows
-                    .iter()
-                    .map(|row| hertz_entries(row, poisson, &elastic))
-                    .collect::<Result<Vec<_>, _>>()?;
-                (rows, e)
-            }
-            ContactModel::KikPiotrowski { reference_load } => {
-                let solved: Vec<_> = rows
-                    .par_iter()
-                    .map(|row| nonhertzian::entries(geom, row, reference_load, poisson, &elastic))
-                    .collect();
-                let c = rows
-                    .iter()
-                    .position(|r| r.y >= 0.0)
-                    .unwrap_or(rows.len() / 2);
-                if let Err(e) = &solved[c] {
-                    return Err(model_error(format!(
-                        "non-Hertzian contact table at the centred wheelset: {e}"
-                    )));
+        let (rows, entries, shapes): (Vec<WheelsetContact>, Vec<Entries>, Vec<PatchShape>) =
+            match model {
+                ContactModel::Hertz => {
+                    let e = rows
+                        .iter()
+                        .map(|row| hertz_entries(row, poisson, &elastic))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    (rows, e, Vec::new())
                 }
-                let lo = (0..=c)
-                    .rev()
-                    .take_while(|&i| solved[i].is_ok())
-                    .last()
-                    .unwrap_or(c);
-                let hi = (c..rows.len())
-                    .take_while(|&i| solved[i].is_ok())
-                    .last()
-                    .unwrap_or(c);
-                if rows[hi].y - rows[lo].y < MIN_TABLE_SPAN {
-                    let why = [lo.checked_sub(1), Some(hi + 1)]
-                        .into_iter()
-                        .flatten()
-                        .find_map(|i| solved.get(i).and_then(|r| r.as_ref().err()))
-                        .cloned()
-                        .unwrap_or_default();
-                    return Err(model_error(format!(
-                        "non-Hertzian contact table: the patches solve only from y = {:.2} to \
+                ContactModel::KikPiotrowski { reference_load } => {
+                    let solved: Vec<_> = rows
+                        .par_iter()
+                        .map(|row| {
+                            nonhertzian::entries(geom, row, reference_load, poisson, &elastic)
+                        })
+                        .collect();
+                    let c = rows
+                        .iter()
+                        .position(|r| r.y >= 0.0)
+                        .unwrap_or(rows.len() / 2);
+                    if let Err(e) = &solved[c] {
+                        return Err(model_error(format!(
+                            "non-Hertzian contact table at the centred wheelset: {e}"
+                        )));
+                    }
+                    let lo = (0..=c)
+                        .rev()
+                        .take_while(|&i| solved[i].is_ok())
+                        .last()
+                        .unwrap_or(c);
+                    let hi = (c..rows.len())
+                        .take_while(|&i| solved[i].is_ok())
+                        .last()
+                        .unwrap_or(c);
+                    if rows[hi].y - rows[lo].y < MIN_TABLE_SPAN {
+                        let why = [lo.checked_sub(1), Some(hi + 1)]
+                            .into_iter()
+                            .flatten()
+                            .find_map(|i| solved.get(i).and_then(|r| r.as_ref().err()))
+                            .cloned()
+                            .unwrap_or_default();
+                        return Err(model_error(format!(
+                            "non-Hertzian contact table: the patches solve only from y = {:.2} to \
                          {:.2} mm ({why})",
-                        rows[lo].y * 1e3,
-                        rows[hi].y * 1e3
-                    )));
+                            rows[lo].y * 1e3,
+                            rows[hi].y * 1e3
+                        )));
+                    }
+                    let kept: Vec<_> = solved[lo..=hi]
+                        .iter()
+                        .filter_map(|r| r.as_ref().ok())
+                        .collect();
+                    let e = kept.iter().map(|(e, _)| *e).collect();
+                    let shapes = kept
+                        .iter()
+                        .flat_map(|(_, s)| s.iter().flatten().copied())
+                        .collect();
+                    (rows[lo..=hi].to_vec(), e, shapes)
                 }
-                let e = solved[lo..=hi]
-                    .iter()
-                    .filter_map(|r| r.as_ref().ok())
-                    .copied()
-                    .collect();
-                (rows[lo..=hi].to_vec(), e)
-            }
-        };
+            };
         let n = rows.len();
         let mut data: [[Vec<f64>; 2]; 2] =
             std::array::from_fn(|_| std::array::from_fn(|_| vec![0.0; n * FIELDS]));
@@ -272,7 +283,19 @@ impl ContactTable {
             n,
             data,
             nominal_radius,
+            shapes,
         })
+    }
+
+    /// First lateral displacement, spacing (m) and number of the table's rows.
+    pub fn rows(&self) -> (f64, f64, usize) {
+        (self.y0, self.dy, self.n)
+    }
+
+    /// The non-Hertzian patches' shapes at the reference load, [row][side][contact]
+    /// row-major (4 per row; load 0 where the row has no such contact); empty for Hertz.
+    pub fn shapes(&self) -> &[PatchShape] {
+        &self.shapes
     }
 
     /// Nominal rolling radius r0 (m).
