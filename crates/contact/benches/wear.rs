@@ -2,8 +2,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use railwear_contact::wear::{
-    patch_wear, wear_accumulate, JendelMap, PatchSample, ProfileGrid, WearLaw, WearSamples,
-    WearSettings, WHEEL_HARDNESS,
+    patch_wear, wear_accumulate, JendelMap, PatchSample, PatchShape, ProfileGrid, ShapeSamples,
+    WearLaw, WearSamples, WearSettings, SHAPE_NODES, WHEEL_HARDNESS,
 };
 use railwear_contact::{Grid, TractionBound};
 use std::hint::black_box;
@@ -85,6 +85,38 @@ fn bench(c: &mut Criterion) {
     group.bench_function("100,000 samples, 20x20, T-gamma", |b| {
         b.iter(|| wear_accumulate(black_box(&samples), &tgamma, &grid))
     });
+    // The same samples on non-elliptic patches: eight shapes (a tread patch with a
+    // second hump, widths 9 to 16 mm) cycled through.
+    let shapes: Vec<PatchShape> = (0..8)
+        .map(|m| {
+            let mut sh = PatchShape {
+                load: 7e4,
+                lo: -4e-3 - 5e-4 * m as f64,
+                hi: 5e-3 + 5e-4 * m as f64,
+                area: 9e-5,
+                ..PatchShape::default()
+            };
+            for k in 1..SHAPE_NODES - 1 {
+                let t = k as f64 / (SHAPE_NODES - 1) as f64;
+                let bump = ((std::f64::consts::PI * t).sin() * (1.0 + 0.5 * (5.0 * t).sin())).abs();
+                sh.half_length[k] = 6e-3 * bump.sqrt();
+                sh.pressure[k] = 1.1e9 * bump.sqrt();
+            }
+            sh
+        })
+        .collect();
+    let index: Vec<i64> = (0..n).map(|k| (k % 8) as i64).collect();
+    let on_shapes = WearSamples {
+        shapes: Some(ShapeSamples {
+            table: &shapes,
+            index: &index,
+        }),
+        ..samples
+    };
+    group.bench_function(
+        "100,000 samples on non-Hertzian patches, 20x20, Archard",
+        |b| b.iter(|| wear_accumulate(black_box(&on_shapes), &archard, &grid)),
+    );
     group.finish();
 }
 

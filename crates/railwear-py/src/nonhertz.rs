@@ -94,11 +94,6 @@ fn normal_dict<'py>(py: Python<'py>, p: &NormalPatch) -> PyResult<Bound<'py, PyD
     d.set_item("approach", p.approach)?;
     d.set_item("centre", p.centre)?;
     d.set_item("width", p.width)?;
-    let e = &p.equivalent;
-    d.set_item(
-        "equivalent",
-        [e.curvature_a, e.curvature_b, e.a, e.b, e.centre],
-    )?;
     Ok(d)
 }
 
@@ -148,9 +143,6 @@ fn patch_dict<'py>(
     d.set_item("rolling_radius", arr(&under(&sec.rolling_radius)))?;
     d.set_item("contact_angle", sec.contact_angle)?;
     d.set_item("origin", sec.origin)?;
-    d.set_item("section_s0", sec.s0)?;
-    d.set_item("section_ds", sec.ds)?;
-    d.set_item("section_depth", arr(&sec.depth))?;
     Ok(d)
 }
 

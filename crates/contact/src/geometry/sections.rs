@@ -278,7 +278,7 @@ impl ContactGeometry {
                 regions.push(region);
                 continue;
             }
-            for (ends, _) in humps {
+            for ends in humps {
                 let at = |f: &[f64], s: f64| region.at(f, s);
                 // The hump's deepest sample sets its plane.
                 let k0 = ((ends[0] - region.s0) / region.ds).ceil().max(0.0) as usize;

@@ -175,7 +175,6 @@ impl Interpenetration<'_> {
             last: hi - 1,
             s_lo: crossing(s, h, lo + 1, lo),
             s_hi: crossing(s, h, hi - 1, hi),
-            valley: [false, false],
         };
         let mut out = Vec::new();
         split_at_valleys(h, &s, whole, &mut out);
@@ -191,8 +190,6 @@ struct Hump {
     last: usize,
     s_lo: f64,
     s_hi: f64,
-    /// Whether each end is a valley (not a zero crossing).
-    valley: [bool; 2],
 }
 
 /// A valley between two humps separates them where it lies below this share of the
@@ -224,13 +221,11 @@ fn split_at_valleys(h: &[f64], s: &impl Fn(usize) -> f64, hump: Hump, out: &mut 
             let left = Hump {
                 last: v,
                 s_hi: s(v),
-                valley: [hump.valley[0], true],
                 ..hump
             };
             let right = Hump {
                 first: v,
                 s_lo: s(v),
-                valley: [true, hump.valley[1]],
                 ..hump
             };
             split_at_valleys(h, s, left, out);
@@ -239,14 +234,14 @@ fn split_at_valleys(h: &[f64], s: &impl Fn(usize) -> f64, hump: Hump, out: &mut 
     }
 }
 
-/// The humps of a region's overlap around its deepest point: for each, its lateral ends
-/// and whether each end is a valley shared with the next hump (else a zero crossing).
-pub fn hump_ends(region: &Interpenetration) -> Result<Vec<([f64; 2], [bool; 2])>> {
+/// The humps of a region's overlap around its deepest point: the lateral ends of each (the
+/// overlap's zero crossings, or the valley it shares with the next hump).
+pub fn hump_ends(region: &Interpenetration) -> Result<Vec<[f64; 2]>> {
     region.validate()?;
     Ok(region
         .humps()?
         .into_iter()
-        .map(|h| ([h.s_lo, h.s_hi], h.valley))
+        .map(|h| [h.s_lo, h.s_hi])
         .collect())
 }
 
@@ -313,10 +308,13 @@ fn hump_patch(
         let eps = (eps_x - (eps_x - eps_y) * t * t).clamp(0.0, 1.0);
         h[k] - (1.0 - eps) * delta
     };
+    // Over the whole section: the strips take the hump's samples, the edges may cross
+    // into the neighbouring samples.
+    let vd: Vec<f64> = (0..h.len()).map(virtual_depth).collect();
     let mut shape_peak = Vec::new();
     let mut inside = Vec::new();
     for k in range.clone() {
-        let hv = virtual_depth(k);
+        let hv = vd[k];
         if hv <= 0.0 {
             continue;
         }
@@ -364,7 +362,6 @@ fn hump_patch(
     // The lateral extent between the virtual overlap's outermost zero crossings (or the
     // hump's valley end, where the virtual overlap reaches it).
     let (first, last) = (inside[0], inside[inside.len() - 1]);
-    let vd: Vec<f64> = (0..h.len()).map(virtual_depth).collect();
     let left = if first > hump.first {
         crossing(s, &vd, first, first - 1)
     } else {
