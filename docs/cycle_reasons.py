@@ -80,6 +80,7 @@ def _drive(wheel: profiles.Profile, case: track.TrackCase, scale: float) -> vehi
         output_rate=500.0,
         flange_back=CFG.flange_back,
         drive_step=CFG.numerics.drive_step,
+        contact_model=CFG.contact_model,  # type: ignore[arg-type]  # a valid name
     )
 
 

@@ -25,7 +25,7 @@ def run(tmp_path_factory):
 
 def _max_depth(r: results.CycleResult, car: str) -> np.ndarray:
     # The law's depth as published: the run's own (field) wear scale taken out.
-    return r.total_depth(car).max(axis=1) / r.config.wear.scale
+    return r.total_depth(car).max(axis=1) / r.config.wear_scale()
 
 
 def test_the_wear_scale_and_the_hardness_scale_the_first_step_exactly():

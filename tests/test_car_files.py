@@ -16,7 +16,12 @@ DATA = Path(__file__).parent / "data"
 def test_preset_files_reproduce_the_former_cars_cycle_bit_for_bit() -> None:
     # Reference: the same cycle computed when the cars were Rust code (tests/data/README.md).
     ref = np.load(DATA / "preset_cycle_golden.npz")
-    cfg = config.Cycle(total_distance=2 * 1500e3, numerics=config.Numerics(case_length=400.0))
+    # Hertz contact and its field scale, as the reference was computed.
+    cfg = config.Cycle(
+        total_distance=2 * 1500e3,
+        numerics=config.Numerics(case_length=400.0),
+        contact_model="hertz",
+    )
     res = cycle.run_cycle(cfg, progress=False, workers=2)
     for car in ("motor", "unpowered"):
         assert np.array_equal(res.profiles[car][-1].y, ref[f"{car}_y"])

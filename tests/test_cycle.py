@@ -12,9 +12,14 @@ import pytest
 from railwear import config, cycle, irregularities, results, store, track
 from railwear.errors import InvalidArgumentError
 
-# One car, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m.
+# One car, two steps of 1500 km on the paper's cases cut to their transitions plus 100 m;
+# Hertz contact (the cycle's mechanics do not depend on the contact model, and a checkpoint
+# written before the model was a choice is a Hertz run).
 SMALL = config.Cycle(
-    cars=("unpowered",), total_distance=2 * 1500e3, numerics=config.Numerics(case_length=200.0)
+    cars=("unpowered",),
+    total_distance=2 * 1500e3,
+    numerics=config.Numerics(case_length=200.0),
+    contact_model="hertz",
 )
 
 
@@ -68,7 +73,8 @@ def test_resume_after_a_kill(uninterrupted, tmp_path):
     script = (
         "from railwear import config, cycle\n"
         f"cfg = config.Cycle(cars=('unpowered',), total_distance={SMALL.total_distance},"
-        f" numerics=config.Numerics(case_length={SMALL.numerics.case_length}))\n"
+        f" numerics=config.Numerics(case_length={SMALL.numerics.case_length}),"
+        f" contact_model={SMALL.contact_model!r})\n"
         f"cycle.run_cycle(cfg, r'{tmp_path}', progress=False)\n"
     )
     proc = subprocess.Popen([sys.executable, "-c", script])
@@ -205,6 +211,7 @@ def test_first_step_band_equals_a_run_with_the_bound_coefficients(uninterrupted)
                 total_distance=1500e3,
                 numerics=config.Numerics(case_length=200.0),
                 wear=config.WearModel(coefficients=name),
+                contact_model=SMALL.contact_model,
             )
             other = cycle.run_cycle(cfg, None, executor=pool, progress=False)
             np.testing.assert_allclose(

@@ -47,7 +47,7 @@ WHEEL_LOAD = 14e3 * 9.81 / 2.0
 
 
 #: Wall time of the default cycle on 2 cores, minutes (measured: BENCHMARKS.md).
-CYCLE_MINUTES = 13
+CYCLE_MINUTES = 24
 #: The cycle's options by the API field each sets (to name the option in an error).
 CYCLE_OPTIONS = {
     "wheel_profile": "--wheel",
@@ -65,8 +65,9 @@ CYCLE_OPTIONS = {
 
 _CYCLE_HELP = f"""Wear the wheels of the motor car and the unpowered car over a re-profiling cycle.
 
-Both cars run the paper's six track cases at 300 km/h with irregularities; the wear
-(Archard with Jendel's map, scaled to the field) is removed from the profiles every
+Both cars run the paper's six track cases at 300 km/h with irregularities, on
+non-Hertzian wheel-rail contact patches; the wear (Archard with Jendel's map on each
+patch, scaled to the field) is removed from the profiles every
 1500 km, up to 210,000 km: about {CYCLE_MINUTES} minutes on 2 cores. Written to --out:
 cycle.nc (NetCDF), five PNG figures, summary.md, and a checkpoint from which the same
 command resumes. Profiles: a built-in name ({", ".join(profiles.available())}) or a file
@@ -132,16 +133,17 @@ def _main(argv: list[str] | None) -> int:
     cyc.add_argument(
         "--contact-model",
         choices=("hertz", "kik-piotrowski"),
-        help="wheel-rail normal contact of the dynamics (default: hertz; kik-piotrowski: "
-        "non-Hertzian patches of the profiles' overlap)",
+        help="wheel-rail normal contact of the dynamics and the wear (default: "
+        "kik-piotrowski, the non-Hertzian patches of the profiles' overlap; hertz: an "
+        "ellipse at each rigid contact point)",
     )
     scale = cyc.add_mutually_exclusive_group()
     scale.add_argument(
         "--wear-scale",
         type=float,
         metavar="K",
-        help="factor on the wear coefficients (default: the field calibration, "
-        f"{_default_scale()})",
+        help="factor on the wear coefficients (default: the field calibration of the "
+        f"contact model, {_default_scale()})",
     )
     scale.add_argument(
         "--calibration", type=Path, help="a calibration file from `railwear calibrate`"
@@ -283,10 +285,10 @@ def _car(args: argparse.Namespace) -> int:
 
 
 def _default_scale() -> str:
-    """Return the default wear scale as the help shows it."""
-    from railwear.config import FIELD_WEAR_SCALE
+    """Return the default wear scales as the help shows them."""
+    from railwear.config import FIELD_WEAR_SCALES
 
-    return f"{FIELD_WEAR_SCALE:g}"
+    return ", ".join(f"{v:g} with {k}" for k, v in FIELD_WEAR_SCALES.items())
 
 
 def _array(values: npt.NDArray[np.float64] | float) -> npt.NDArray[np.float64]:

@@ -21,7 +21,8 @@ only where the data separate the regions (enough independent observations, a des
 matrix far from singular), refused otherwise. ``holdout`` fits on the earliest part of the
 observations and predicts the rest, the check of a calibration that is not the fit itself.
 
-The default cycle's factor (:data:`railwear.config.FIELD_WEAR_SCALE`) is fitted to field
+The default cycle's factors (:data:`railwear.config.FIELD_WEAR_SCALES`, one per contact
+model) are fitted to field
 data that are not the paper's: the measured tread wear rates of Chinese EMUs
 (:data:`railwear.wear_measurements.CHINESE_EMU_FIELD`). The observations are
 :class:`~railwear.wear_measurements.Measurement` (:mod:`railwear.wear_measurements` reads them).
@@ -116,8 +117,8 @@ class Simulated:
             # Written before the cycle was composed: the flat fields, and before the
             # calibration no wear scale (the law as published).
             raw.setdefault("wear_scale", 1.0)
-        cfg = Cycle.from_dict(raw)
-        scale = float(cfg.wear.scale)
+        cfg = Cycle.from_written(raw)
+        scale = cfg.wear_scale()
         cars: tuple[str, ...] = tuple(d["cars"])
         mileage: dict[str, FloatArray] = {}
         depth: dict[str, FloatArray] = {}
@@ -150,7 +151,7 @@ class Simulated:
         from railwear import results, wear
 
         cfg = result.config
-        scale = float(cfg.wear.scale)
+        scale = cfg.wear_scale()
         mileage: dict[str, FloatArray] = {}
         depth: dict[str, FloatArray] = {}
         regions: dict[str, FloatArray] = {}

@@ -41,7 +41,7 @@ from railwear.line import Case, Line
 from railwear.line_files import read_line
 
 __all__ = [
-    "FIELD_WEAR_SCALE",
+    "FIELD_WEAR_SCALES",
     "FLAT_FIELDS",
     "GROUPS",
     "SPECTRA",
@@ -51,15 +51,18 @@ __all__ = [
     "WearModel",
 ]
 
-#: The default cycle's wear scale (:attr:`WearModel.scale`): FITTED to
+#: The cycle's wear scale (:attr:`WearModel.scale`) for each contact model: FITTED to
 #: :data:`railwear.wear_measurements.CHINESE_EMU_FIELD` (the mean tread wear rate of the cycle's
 #: two cars over 210,000 km equal to the field's 0.0325 mm per 10,000 km), not a check of
-#: anything. Found by running the default cycle and fitting again until the run reproduces
-#: the rate (the profile's evolution makes the depth grow less than in proportion to the
-#: scale): 0.01255 (from the first step of the run with Jendel's coefficients as
-#: published) gave 0.0128 mm per 10,000 km, 0.0319 gave 0.0264, and 0.0417 (a power law
-#: through the two) is the default (VALIDATION.md, "Calibration").
-FIELD_WEAR_SCALE = 0.0417
+#: anything. Each was found by running the default cycle with that contact model and
+#: fitting again until the run reproduces the rate (the profile's evolution makes the depth
+#: grow less than in proportion to the scale; VALIDATION.md, "Calibration"). Hertz: 0.01255
+#: (from the first step of the run with Jendel's coefficients as published) gave 0.0128 mm
+#: per 10,000 km, 0.0319 gave 0.0264, and 0.0417 (a power law through the two) gave 0.0327.
+#: Kik–Piotrowski (the default model): 0.0417 (Hertz's) gave 0.0212 mm per 10,000 km, and
+#: 0.0726 (through it with the exponent of Hertz's two runs, 0.77) gave 0.0320, whose refit,
+#: 0.0737, is 1.5 % away, a fifth of its 1-sigma uncertainty (0.0057): 0.0726 stands.
+FIELD_WEAR_SCALES: dict[str, float] = {"kik-piotrowski": 0.0726, "hertz": 0.0417}
 #: Irregularity spectra by name.
 SPECTRA: dict[str, Callable[[], IrregularitySpectrum]] = {
     "german-low": lambda: german_high_speed("low"),
@@ -151,8 +154,9 @@ class WearModel:
         Factor on the wear law's coefficients (on every region of the map, or on the
         T-gamma rate): the calibration of laboratory coefficients to a fleet's measured
         wear (:mod:`railwear.calibrate`; ``railwear calibrate``). 1 is the law as
-        published. Default :data:`FIELD_WEAR_SCALE`, FITTED to the
-        tread wear rate of Chinese EMUs (Hou, Liu, Hu 2022), not to the paper.
+        published. Default None: the field scale of the cycle's contact model
+        (:data:`FIELD_WEAR_SCALES`, :meth:`Cycle.wear_scale`), FITTED to the tread wear
+        rate of Chinese EMUs (Hou, Liu, Hu 2022), not to the paper.
     hardness
         Hardness of the wheel, Pa, for Archard's law and the map's K1 threshold
         ``p > 0.8 H`` (default :data:`railwear.wear.HARDNESS`, 300 HB, an assumption; the
@@ -168,7 +172,7 @@ class WearModel:
 
     law: str = "archard"
     coefficients: str = "paper"
-    scale: float = FIELD_WEAR_SCALE
+    scale: float | None = None
     hardness: float = wear.HARDNESS
     slip_model: str = "carter"
 
@@ -259,12 +263,14 @@ class Cycle:
         :data:`railwear.geometry.FLANGE_BACK_S1002`, 1360 mm, is the mounting S1002 is
         designed for, with which the preset hunts: VALIDATION.md).
     contact_model
-        The wheel-rail normal contact in the dynamics: ``"hertz"`` (the paper's: a Hertz
-        ellipse at each rigid contact point) or ``"kik-piotrowski"`` (the non-Hertzian
-        patches of the profiles' overlap, :mod:`railwear.nonhertzian`; see
-        :func:`railwear.vehicle.simulate`). With the non-Hertzian model the wear also runs
-        on each sample's own patch (its strips, :class:`railwear.vehicle.PatchShapes`),
-        with the ``"carter"`` slip model.
+        The wheel-rail normal contact of the dynamics and the wear: ``"kik-piotrowski"``
+        (the default: the non-Hertzian patches of the profiles' overlap,
+        :mod:`railwear.nonhertzian`, each sample wearing on its own patch,
+        :class:`railwear.vehicle.PatchShapes`, with the ``"carter"`` slip model) or
+        ``"hertz"`` (the paper's: a Hertz ellipse at each rigid contact point). The
+        default is chosen by a measurement: on the cycle's worn wheels, where the cars
+        run, the non-Hertzian patches put the load where CONTACT's exact solution does
+        (a quarter of the load line misplaced, Hertz's ellipses half; VALIDATION.md).
     speed
         Running speed, m/s (paper: 300 km/h).
     total_distance
@@ -279,7 +285,7 @@ class Cycle:
     car_parameters: dict[str, dict[str, float]] = field(default_factory=dict)
     wheel_profile: str = "LMA"
     flange_back: float = geometry.FLANGE_BACK_CRH380A
-    contact_model: str = "hertz"
+    contact_model: str = "kik-piotrowski"
     speed: float = 300 / 3.6
     total_distance: float = 210_000e3
     track: Track = field(default_factory=Track)
@@ -333,11 +339,37 @@ class Cycle:
             top[head] = dataclasses.replace(getattr(self, head), **changes)
         return dataclasses.replace(self, **top)
 
+    def wear_scale(self) -> float:
+        """Return the wear scale the cycle applies.
+
+        ``wear.scale``, or by default the field scale of its contact model
+        (:data:`FIELD_WEAR_SCALES`).
+        """
+        if self.wear.scale is not None:
+            return self.wear.scale
+        return FIELD_WEAR_SCALES.get(self.contact_model, FIELD_WEAR_SCALES["hertz"])
+
     def to_dict(self) -> dict[str, Any]:
-        """Return the cycle as plain data (nested by part; JSON-ready)."""
+        """Return the cycle as plain data (nested by part; JSON-ready).
+
+        The wear scale is written out as the cycle applies it (:meth:`wear_scale`).
+        """
         d = dataclasses.asdict(self)
         d["cars"] = list(self.cars)
+        d["wear"]["scale"] = self.wear_scale()
         return d
+
+    @classmethod
+    def from_written(cls, data: Mapping[str, Any]) -> Cycle:
+        """Return the cycle of a configuration an earlier run wrote (checkpoint, results).
+
+        As :meth:`from_dict`, but a field it lacks takes the value of the version that
+        wrote it, not today's default: a configuration without ``contact_model`` was run
+        with Hertz contact (the only model before it was a choice).
+        """
+        if "contact_model" in data:
+            return cls.from_dict(data)
+        return cls.from_dict({**data, "contact_model": "hertz"})
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Cycle:
@@ -412,7 +444,7 @@ class Cycle:
             ("speed", self.speed),
             ("flange_back", self.flange_back),
             ("track.friction", tr.friction),
-            ("wear.scale", wm.scale),
+            ("wear.scale", self.wear_scale()),
             ("wear.hardness", wm.hardness),
             ("numerics.step_distance", nu.step_distance),
             ("numerics.smoothing", nu.smoothing),

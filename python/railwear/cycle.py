@@ -156,7 +156,7 @@ def _case_run(task: dict[str, object]) -> dict[str, object]:
             shapes=None if r.patch_shapes is None else r.patch_shapes.table,
             shape_index=None if shape_index is None else shape_index[mask],
         )
-        depths = np.vstack([cfg.wear.scale * np.asarray(w.depth), w.region_depth[:regions]])
+        depths = np.vstack([cfg.wear_scale() * np.asarray(w.depth), w.region_depth[:regions]])
         return depths / (distance * wheels)
 
     # Contact patch energy (Eq. 4) of each wheel of the leading wheelset (its contacts

@@ -32,7 +32,7 @@ from scipy.io import netcdf_file
 
 from railwear import car_model, wear
 from railwear._core import __version__
-from railwear.config import FIELD_WEAR_SCALE, Cycle
+from railwear.config import FIELD_WEAR_SCALES, Cycle
 from railwear.errors import InvalidArgumentError
 from railwear.profiles import Profile
 
@@ -175,7 +175,7 @@ class CycleResult:
         if not steps or any(s.region_depth is None for s in steps):
             return np.zeros((0, 2, self.grid.size))
         bounds = (wear.JendelMap.lower(), wear.JendelMap.upper())
-        scale = self.config.wear.scale
+        scale = self.config.wear_scale()
         band = [[s.depth_with(m, scale) for m in bounds] for s in steps]
         return np.cumsum(np.array(band), axis=0)
 
@@ -355,11 +355,12 @@ def read(path: str | os.PathLike[str]) -> dict[str, Any]:
     return out
 
 
-def _scale_line(scale: float) -> str:
+def _scale_line(scale: float, contact_model: str) -> str:
     """Say what the wear scale is and where it comes from."""
-    if scale == FIELD_WEAR_SCALE:
+    if scale == FIELD_WEAR_SCALES.get(contact_model):
         return (
-            f"Wear scale {scale:.4g}: FITTED to the tread wear rate of Chinese EMUs on lines "
+            f"Wear scale {scale:.4g}: FITTED (with the {contact_model} contact) to the tread "
+            "wear rate of Chinese EMUs on lines "
             "of the paper's kind, 0.0325 mm per 10,000 km, the mean of the cars (Hou, Liu, "
             "Hu, Railway Sciences 2022, doi 10.1108/RS-04-2022-0019; `railwear calibrate "
             "field`); not fitted to the paper, whose depths stay checks."
@@ -406,7 +407,7 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
             if ov
         ),
         "",
-        _scale_line(cfg.wear.scale),
+        _scale_line(cfg.wear_scale(), cfg.contact_model),
         "",
         f"Ended: {result.status}.",
         "",
@@ -435,7 +436,7 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
         rate = d * 1e3 / km * 1e4 if km > 0 else float("nan")
         lines.append(
             f"| {car} | {km:.0f} | {d * 1e3:.3f} | {lo:.3f} to {hi:.3f}{full} "
-            f"| {d * 1e3 / cfg.wear.scale:.3g} | {rate:.4f} | {ref} |"
+            f"| {d * 1e3 / cfg.wear_scale():.3g} | {rate:.4f} | {ref} |"
         )
     lines += [
         "",

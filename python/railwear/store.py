@@ -95,7 +95,7 @@ class Store:
             return
         try:
             # A checkpoint written before the cycle was composed holds the flat fields.
-            written = Cycle.from_dict(json.loads(config.read_text()))
+            written = Cycle.from_written(json.loads(config.read_text()))
         except (OSError, ValueError, AttributeError, TypeError) as exc:
             raise InvalidArgumentError(
                 f"{config} is not a readable railwear checkpoint ({type(exc).__name__}): use "

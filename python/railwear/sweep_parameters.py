@@ -269,8 +269,11 @@ def config_to_json(config: Cycle) -> dict[str, Any]:
 
 
 def config_from_json(data: Mapping[str, Any]) -> Cycle:
-    """Rebuild a Cycle from :func:`config_to_json`'s data (:meth:`Cycle.from_dict`)."""
-    return Cycle.from_dict(data)
+    """Rebuild a Cycle from :func:`config_to_json`'s data as a store wrote it.
+
+    Through :meth:`Cycle.from_written`: data without ``contact_model`` was a Hertz run.
+    """
+    return Cycle.from_written(data)
 
 
 def profile_digest(profile: Profile) -> str:
@@ -284,8 +287,8 @@ def profile_digest(profile: Profile) -> str:
 def identity(config: Cycle, profs: Mapping[str, Profile]) -> dict[str, Any]:
     """Return the data a run's id hashes: the configuration, profiles by their points.
 
-    ``contact_model`` joined the cycle later; at its default it is left out, so that the
-    runs of stores written before it keep their ids.
+    ``contact_model`` joined the cycle later; at ``"hertz"``, the model of every run before
+    it, it is left out, so that the runs of stores written before it keep their ids.
     """
     data = config_to_json(config)
     if data.get("contact_model") == "hertz":

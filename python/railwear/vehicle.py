@@ -303,11 +303,14 @@ def simulate(
     rtol, atol
         Tolerances of ``"dopri5"``.
     contact_model
-        ``"hertz"``: a Hertz ellipse at each rigid contact point. ``"kik-piotrowski"``:
-        the non-Hertzian patches of the profiles' overlap
-        (:mod:`railwear.nonhertzian`) under the car's static wheel load, tabulated with
-        the contact table, each as its equivalent contact (pressure centre, tangent
-        plane, ellipse of its area and width, force-approach law through its solution).
+        ``"hertz"`` (the default here, the cheaper table for single runs): a Hertz
+        ellipse at each rigid contact point. ``"kik-piotrowski"`` (the cycle's default,
+        :attr:`railwear.config.Cycle.contact_model`): the non-Hertzian patches of the
+        profiles' overlap (:mod:`railwear.nonhertzian`) under the car's static wheel load,
+        tabulated with the contact table, each as its equivalent contact (pressure centre,
+        tangent plane, ellipse of its area and width, force-approach law through its
+        solution); their shapes come back as :attr:`VehicleResult.patch_shapes` for the
+        wear.
 
     Raises
     ------
