@@ -594,3 +594,20 @@ def test_the_summary_names_the_line_and_the_irregularities(uninterrupted):
     text = results.summary_markdown(full)
     assert "line: the paper's Table 1 (R3000 (480 m), R7000 (640 m)" in text
     assert "china irregularities x 2.07 (seed 1)" in text
+
+
+def test_the_wear_scale_follows_the_contact_model_unless_set():
+    c = config.Cycle()
+    assert c.wear.scale is None
+    assert c.wear_scale() == config.FIELD_WEAR_SCALES["kik-piotrowski"]
+    hertz = c.updated({"contact_model": "hertz"})
+    assert hertz.wear_scale() == config.FIELD_WEAR_SCALES["hertz"]
+    assert c.updated({"wear.scale": 0.05}).wear_scale() == 0.05
+    assert config.Cycle.from_dict(c.to_dict()) == c
+    assert c.resolved().to_dict()["wear"]["scale"] == c.wear_scale()
+    # A configuration written before the contact model was a choice was a Hertz run.
+    old = hertz.resolved().to_dict()
+    del old["contact_model"]
+    assert config.Cycle.from_written(old).resolved() == hertz.resolved()
+    with pytest.raises(InvalidArgumentError, match="wear.scale"):
+        c.updated({"wear.scale": -1.0}).validate()

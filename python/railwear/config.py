@@ -349,14 +349,19 @@ class Cycle:
             return self.wear.scale
         return FIELD_WEAR_SCALES.get(self.contact_model, FIELD_WEAR_SCALES["hertz"])
 
-    def to_dict(self) -> dict[str, Any]:
-        """Return the cycle as plain data (nested by part; JSON-ready).
+    def resolved(self) -> Cycle:
+        """Return the same cycle with the wear scale it applies written out.
 
-        The wear scale is written out as the cycle applies it (:meth:`wear_scale`).
+        Two cycles that run alike compare equal resolved (a default scale and the value
+        it stands for); results files and run identities hold the resolved cycle.
         """
+        wear = dataclasses.replace(self.wear, scale=self.wear_scale())
+        return dataclasses.replace(self, wear=wear)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the cycle as plain data (nested by part; JSON-ready)."""
         d = dataclasses.asdict(self)
         d["cars"] = list(self.cars)
-        d["wear"]["scale"] = self.wear_scale()
         return d
 
     @classmethod

@@ -227,7 +227,7 @@ def write(result: CycleResult, path: str | Path) -> Path:
         )
         f.cars = ",".join(cars)
         f.cases = ",".join(result.cases)
-        f.configuration = json.dumps(cfg.to_dict())
+        f.configuration = json.dumps(cfg.resolved().to_dict())
         # Every number of each car's preset as run (defaults and the cycle's overrides).
         f.car_parameters = json.dumps(
             {c: car_model.Car.load(c, cfg.car_parameters.get(c)).parameters() for c in cars}

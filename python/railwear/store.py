@@ -102,7 +102,7 @@ class Store:
                 "another --out or delete the folder",
                 argument="out",
             ) from exc
-        if written.to_dict() != result.config.to_dict():
+        if written.resolved().to_dict() != result.config.resolved().to_dict():
             raise InvalidArgumentError(
                 f"{where} belongs to another configuration: use another --out or delete it",
                 argument="out",
@@ -130,7 +130,7 @@ class Store:
         where.mkdir(parents=True, exist_ok=True)
         config = where / "config.json"
         if not config.exists():
-            text = json.dumps(result.config.to_dict(), sort_keys=True)
+            text = json.dumps(result.config.resolved().to_dict(), sort_keys=True)
             _atomic(config, lambda tmp: tmp.write_text(text))
         cars = result.config.cars
         k = max(len(result.steps[c]) for c in cars)

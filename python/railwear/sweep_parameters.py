@@ -290,7 +290,7 @@ def identity(config: Cycle, profs: Mapping[str, Profile]) -> dict[str, Any]:
     ``contact_model`` joined the cycle later; at ``"hertz"``, the model of every run before
     it, it is left out, so that the runs of stores written before it keep their ids.
     """
-    data = config_to_json(config)
+    data = config_to_json(config.resolved())
     if data.get("contact_model") == "hertz":
         del data["contact_model"]
     for name, prof in profs.items():
