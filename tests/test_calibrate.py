@@ -227,3 +227,23 @@ def test_the_command_line_fits_and_the_cycle_reads_the_file(run, tmp_path, capsy
     assert main(["cycle", "--quick", "--calibration", str(bad), "--out", str(tmp_path / "q")]) == 2
     assert "--calibration" in (err := capsys.readouterr().err) and "wear_scale" in err
     assert not (tmp_path / "q").exists()
+
+
+def test_a_calibration_holds_for_the_contact_model_it_was_fitted_on(run, tmp_path, capsys):
+    # The module's run has the default, non-Hertzian contact; its calibration names the
+    # model, and a cycle with another contact model refuses it before any work (the same
+    # field rate asks another scale of another contact).
+    _, out = run
+    cal_file = tmp_path / "cal.json"
+    main(["calibrate", "field", "--results", str(out / "cycle.nc"), "--out", str(cal_file)])
+    cal = calibrate.Calibration.from_file(cal_file)
+    assert cal.contact_model == "kik-piotrowski"
+    args = ["cycle", "--quick", "--calibration", str(cal_file), "--out", str(tmp_path / "q")]
+    assert main([*args, "--contact-model", "hertz"]) == 2
+    err = capsys.readouterr().err
+    assert "--calibration" in err and "hertz" in err and "kik-piotrowski" in err
+    assert not (tmp_path / "q").exists()
+    # A file written before the model was recorded was fitted on a Hertz run.
+    old = tmp_path / "old.json"
+    old.write_text('{"wear_scale": 0.04}')
+    assert calibrate.Calibration.from_file(old).contact_model == "hertz"

@@ -611,3 +611,25 @@ def test_the_wear_scale_follows_the_contact_model_unless_set():
     assert config.Cycle.from_written(old).resolved() == hertz.resolved()
     with pytest.raises(InvalidArgumentError, match="wear.scale"):
         c.updated({"wear.scale": -1.0}).validate()
+
+
+def test_a_non_hertzian_run_resumes_and_an_older_one_is_refused(tmp_path):
+    # The default contact with its default (None) scale: a finished run resumes from its
+    # checkpoint as it was; a non-Hertzian checkpoint written before the wear ran on
+    # each patch (without the mark) is refused, not mixed into this version's steps.
+    import json
+
+    cfg = config.Cycle(
+        cars=("unpowered",), total_distance=1500e3, numerics=config.Numerics(case_length=200.0)
+    )
+    with ThreadPoolExecutor(2) as pool:
+        first = cycle.run_cycle(cfg, tmp_path, executor=pool, progress=False)
+        again = cycle.run_cycle(cfg, tmp_path, executor=pool, progress=False)
+    np.testing.assert_array_equal(again.total_depth("unpowered"), first.total_depth("unpowered"))
+    conf = tmp_path / store.CHECKPOINT / "config.json"
+    data = json.loads(conf.read_text())
+    assert data[config.WEAR_ON_PATCH] is True and data["wear"]["scale"] == cfg.wear_scale()
+    del data[config.WEAR_ON_PATCH]
+    conf.write_text(json.dumps(data))
+    with pytest.raises(InvalidArgumentError, match="equivalent ellipse"):
+        cycle.run_cycle(cfg, tmp_path, progress=False)

@@ -203,9 +203,9 @@ def test_zero_yaw_patches_against_the_exact_yawed_solution(solved_yawed, row):
 )
 def test_creep_forces_under_yaw_against_contact(solved_yawed, row):
     # The exact solution's creepages, which carry the yaw (its lateral creepage), on our
-    # zero-yaw patch: 6 % of mu N (measured 5.2 %), 7 % at the jump (its lateral force
-    # 6.3 %, the patch carrying 4.5 % more), the centred patch's Fx as at zero yaw. (Not at
-    # YAWED_SPLIT, whose patches carry their load differently.)
+    # zero-yaw patch: 6 % of mu N (measured 5.2 % in Fx, 6.0 % in Fs), 7 % at the jump
+    # (its lateral force 6.3 %, the patch carrying 4.5 % more), the centred patch's Fx as
+    # at zero yaw. (Not at YAWED_SPLIT, whose patches carry their load differently.)
     dx, ds = creep_deviation(solved_yawed, row)
     assert dx <= (0.15 if row["y_ws_mm"] == 0 else 0.06)
     assert ds <= (0.07 if (row["y_ws_mm"], row["side"]) == YAWED_JUMP else 0.06)

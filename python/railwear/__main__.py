@@ -34,7 +34,7 @@ from railwear import (
     track,
     vehicle,
 )
-from railwear.errors import RailwearError
+from railwear.errors import InvalidArgumentError, RailwearError
 from railwear.materials import DRY_FRICTION, STEEL_POISSON, STEEL_SHEAR_MODULUS
 
 #: Nominal rolling radius, m (CRH380A-type wheel, 860 mm new; the CRH380A parameter file,
@@ -442,12 +442,22 @@ def _cycle(args: argparse.Namespace) -> int:
     }
     out: Path = args.out
     try:
+        calibration = None
         if args.calibration is not None:
             from railwear.calibrate import Calibration
 
-            mounting["wear.scale"] = Calibration.from_file(args.calibration).wear_scale
+            calibration = Calibration.from_file(args.calibration)
+            mounting["wear.scale"] = calibration.wear_scale
         config = config.updated({k: v for k, v in mounting.items() if v is not None})
         config.validate()
+        if calibration is not None and calibration.contact_model != config.contact_model:
+            raise InvalidArgumentError(
+                f"{args.calibration} was fitted on a {calibration.contact_model} run; this "
+                f"cycle runs {config.contact_model} contact, which wears its own way: fit "
+                "one on such a run (railwear calibrate) or pass --contact-model "
+                f"{calibration.contact_model}",
+                argument="calibration",
+            )
         r = cycle.run_cycle(config, Store(out), workers=args.workers)
         bounds = cycle.run_bounds(config, out, workers=args.workers) if args.band else {}
     except RailwearError as exc:

@@ -88,6 +88,8 @@ class Simulated:
         The run's own factor (removed from ``depth``).
     source
         Where the run comes from.
+    contact_model
+        The run's contact model: a scale fitted on it holds for that model only.
 
     """
 
@@ -100,6 +102,7 @@ class Simulated:
     profile_z: dict[str, FloatArray]
     wear_scale: float
     source: str = ""
+    contact_model: str = "hertz"
 
     @classmethod
     def from_file(cls, path: str | os.PathLike[str]) -> Simulated:
@@ -143,6 +146,7 @@ class Simulated:
             profile_z=prof,
             wear_scale=scale,
             source=str(path),
+            contact_model=cfg.contact_model,
         )
 
     @classmethod
@@ -178,6 +182,7 @@ class Simulated:
             y=results.PROFILE_Y,
             profile_z=prof,
             wear_scale=scale,
+            contact_model=cfg.contact_model,
             source="a cycle in memory",
         )
 
@@ -302,6 +307,9 @@ class Calibration:
         Where the simulated depths come from, and the run's own scale.
     fitted_to
         A line naming the data.
+    contact_model
+        The contact model of the run it was fitted on (``railwear cycle --calibration``
+        refuses it for a cycle with another; files without it were fitted on Hertz runs).
 
     """
 
@@ -315,6 +323,7 @@ class Calibration:
     simulated: str
     fitted_to: str
     notes: tuple[str, ...] = field(default_factory=tuple)
+    contact_model: str = "hertz"
 
     def to_file(self, path: str | os.PathLike[str]) -> Path:
         """Write the calibration as JSON (``railwear cycle --calibration`` reads it)."""
@@ -351,13 +360,14 @@ class Calibration:
             simulated=str(d.get("simulated", "")),
             fitted_to=str(d.get("fitted_to", "")),
             notes=tuple(d.get("notes", ())),
+            contact_model=str(d.get("contact_model", "hertz")),
         )
 
     def report(self) -> str:
         """Return a short text report: the factor, its uncertainty, residuals, the check."""
         lines = [f"wear scale {self.wear_scale:.4g} +- {self.uncertainty:.2g} (1 sigma)"]
         lines.append(f"fitted to: {self.fitted_to}")
-        lines.append(f"against: {self.simulated}")
+        lines.append(f"against: {self.simulated}, contact model {self.contact_model}")
         if self.region_scale is not None:
             k, u = self.region_scale
             lines.append(
@@ -489,6 +499,7 @@ def fit(
         simulated=f"{simulated.source} (its wear scale {simulated.wear_scale:g} removed)",
         fitted_to="; ".join(dict.fromkeys(labels)),
         notes=tuple(notes),
+        contact_model=simulated.contact_model,
     )
 
 

@@ -58,11 +58,13 @@ __all__ = [
 #: fitting again until the run reproduces the rate (the profile's evolution makes the depth
 #: grow less than in proportion to the scale; VALIDATION.md, "Calibration"). Hertz: 0.01255
 #: (from the first step of the run with Jendel's coefficients as published) gave 0.0128 mm
-#: per 10,000 km, 0.0319 gave 0.0264, and 0.0417 (a power law through the two) gave 0.0327.
+#: per 10,000 km, 0.0319 gave 0.0264, and 0.0417 (a power law through the two) gave 0.0328.
 #: Kik–Piotrowski (the default model): 0.0417 (Hertz's) gave 0.0212 mm per 10,000 km, and
 #: 0.0726 (through it with the exponent of Hertz's two runs, 0.77) gave 0.0320, whose refit,
 #: 0.0737, is 1.5 % away, a fifth of its 1-sigma uncertainty (0.0057): 0.0726 stands.
 FIELD_WEAR_SCALES: dict[str, float] = {"kik-piotrowski": 0.0726, "hertz": 0.0417}
+#: The key :meth:`Cycle.written` adds for a non-Hertzian run whose wear ran on each patch.
+WEAR_ON_PATCH = "wear_on_patch"
 #: Irregularity spectra by name.
 SPECTRA: dict[str, Callable[[], IrregularitySpectrum]] = {
     "german-low": lambda: german_high_speed("low"),
@@ -270,7 +272,8 @@ class Cycle:
         ``"hertz"`` (the paper's: a Hertz ellipse at each rigid contact point). The
         default is chosen by a measurement: on the cycle's worn wheels, where the cars
         run, the non-Hertzian patches put the load where CONTACT's exact solution does
-        (a quarter of the load line misplaced, Hertz's ellipses half; VALIDATION.md).
+        (an eighth to a seventh of it misplaced, by Hertz's ellipses about half;
+        VALIDATION.md).
     speed
         Running speed, m/s (paper: 300 km/h).
     total_distance
@@ -304,7 +307,7 @@ class Cycle:
 
     @staticmethod
     def fields() -> dict[str, Any]:
-        """Return every field's dotted path and type hint (``"wear.scale": float``)."""
+        """Return every field's dotted path and type hint (``"wear.hardness": float``)."""
         return dict(_field_table())
 
     def value(self, path: str) -> Any:
@@ -347,7 +350,13 @@ class Cycle:
         """
         if self.wear.scale is not None:
             return self.wear.scale
-        return FIELD_WEAR_SCALES.get(self.contact_model, FIELD_WEAR_SCALES["hertz"])
+        if self.contact_model not in FIELD_WEAR_SCALES:
+            raise InvalidArgumentError(
+                f"`contact_model` {self.contact_model!r} has no field wear scale: one of "
+                f"{', '.join(FIELD_WEAR_SCALES)}, or set `wear.scale`",
+                argument="contact_model",
+            )
+        return FIELD_WEAR_SCALES[self.contact_model]
 
     def resolved(self) -> Cycle:
         """Return the same cycle with the wear scale it applies written out.
@@ -364,17 +373,46 @@ class Cycle:
         d["cars"] = list(self.cars)
         return d
 
+    def written(self) -> dict[str, Any]:
+        """Return the data a run writes of its cycle (checkpoint, results file, run id).
+
+        The resolved cycle (:meth:`resolved`), and with a non-Hertzian contact the mark
+        that its wear ran on each patch (:data:`WEAR_ON_PATCH`), which runs before that
+        (the wear on the table's equivalent ellipse) lack.
+        """
+        d = self.resolved().to_dict()
+        if self.contact_model != "hertz":
+            d[WEAR_ON_PATCH] = True
+        return d
+
     @classmethod
     def from_written(cls, data: Mapping[str, Any]) -> Cycle:
-        """Return the cycle of a configuration an earlier run wrote (checkpoint, results).
+        """Return the cycle of a configuration an earlier run wrote (:meth:`written`).
 
         As :meth:`from_dict`, but a field it lacks takes the value of the version that
         wrote it, not today's default: a configuration without ``contact_model`` was run
         with Hertz contact (the only model before it was a choice).
+
+        Raises
+        ------
+        InvalidArgumentError
+            A non-Hertzian run without :data:`WEAR_ON_PATCH`: written by a version whose
+            non-Hertzian wear ran on the equivalent ellipse, results this version does not
+            reproduce.
+
         """
-        if "contact_model" in data:
-            return cls.from_dict(data)
-        return cls.from_dict({**data, "contact_model": "hertz"})
+        d = dict(data)
+        on_patch = bool(d.pop(WEAR_ON_PATCH, False))
+        d.setdefault("contact_model", "hertz")
+        cfg = cls.from_dict(d)
+        if cfg.contact_model != "hertz" and not on_patch:
+            raise InvalidArgumentError(
+                f"a {cfg.contact_model} run written by an earlier railwear, whose wear ran "
+                "on the contact table's equivalent ellipse rather than on each patch: its "
+                "results are not this version's (run it again)",
+                argument="contact_model",
+            )
+        return cfg
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Cycle:

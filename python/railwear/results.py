@@ -227,7 +227,7 @@ def write(result: CycleResult, path: str | Path) -> Path:
         )
         f.cars = ",".join(cars)
         f.cases = ",".join(result.cases)
-        f.configuration = json.dumps(cfg.resolved().to_dict())
+        f.configuration = json.dumps(cfg.written())
         # Every number of each car's preset as run (defaults and the cycle's overrides).
         f.car_parameters = json.dumps(
             {c: car_model.Car.load(c, cfg.car_parameters.get(c)).parameters() for c in cars}
@@ -397,8 +397,8 @@ def summary_markdown(result: CycleResult, bounds: Mapping[str, CycleResult] | No
             else "upright"
         )
         + ", flange back "
-        f"{cfg.flange_back * 1e3:.1f} mm; slip model {cfg.wear.slip_model}; wear map: "
-        f"{cfg.wear.coefficients}."
+        f"{cfg.flange_back * 1e3:.1f} mm; {cfg.contact_model} contact; slip model "
+        f"{cfg.wear.slip_model}; wear map: {cfg.wear.coefficients}."
         + "".join(
             f" {car} car parameters changed: "
             + ", ".join(f"{k} = {v:g}" for k, v in sorted(ov.items()))

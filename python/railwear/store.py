@@ -96,6 +96,10 @@ class Store:
         try:
             # A checkpoint written before the cycle was composed holds the flat fields.
             written = Cycle.from_written(json.loads(config.read_text()))
+        except InvalidArgumentError as exc:
+            raise InvalidArgumentError(
+                f"{config}: {exc}: use another --out or delete the folder", argument="out"
+            ) from exc
         except (OSError, ValueError, AttributeError, TypeError) as exc:
             raise InvalidArgumentError(
                 f"{config} is not a readable railwear checkpoint ({type(exc).__name__}): use "
@@ -130,7 +134,7 @@ class Store:
         where.mkdir(parents=True, exist_ok=True)
         config = where / "config.json"
         if not config.exists():
-            text = json.dumps(result.config.resolved().to_dict(), sort_keys=True)
+            text = json.dumps(result.config.written(), sort_keys=True)
             _atomic(config, lambda tmp: tmp.write_text(text))
         cars = result.config.cars
         k = max(len(result.steps[c]) for c in cars)

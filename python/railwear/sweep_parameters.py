@@ -264,8 +264,8 @@ class Run:
 
 
 def config_to_json(config: Cycle) -> dict[str, Any]:
-    """Return the cycle as JSON-ready data (:meth:`Cycle.to_dict`)."""
-    return json.loads(json.dumps(config.to_dict()))
+    """Return the cycle as JSON-ready data as a run writes it (:meth:`Cycle.written`)."""
+    return json.loads(json.dumps(config.written()))
 
 
 def config_from_json(data: Mapping[str, Any]) -> Cycle:
@@ -290,7 +290,7 @@ def identity(config: Cycle, profs: Mapping[str, Profile]) -> dict[str, Any]:
     ``contact_model`` joined the cycle later; at ``"hertz"``, the model of every run before
     it, it is left out, so that the runs of stores written before it keep their ids.
     """
-    data = config_to_json(config.resolved())
+    data = config_to_json(config)
     if data.get("contact_model") == "hertz":
         del data["contact_model"]
     for name, prof in profs.items():

@@ -520,7 +520,8 @@ def accumulate(
         are then only checked). Such samples take the ``"carter"`` slip model; along
         each strip FASTSIM's bound has the shape of ``traction_bound`` and carries
         ``friction`` times the strip's load (for ``"elliptic"`` it is ``friction`` times
-        the pressure).
+        the pressure). A bad row of ``shapes`` is named by its row, a bad
+        ``shape_index`` by its sample.
 
     Returns
     -------
@@ -586,7 +587,7 @@ def accumulate(
 
 
 #: The core's names of the arrays of :func:`accumulate` that this API names differently.
-_ACCUMULATE_NAMES = {"position": "profile_position", "duration": "dt"}
+_ACCUMULATE_NAMES = {"position": "profile_position", "duration": "dt", "shape": "shape_index"}
 
 
 def _renamed(exc: InvalidArgumentError) -> InvalidArgumentError:

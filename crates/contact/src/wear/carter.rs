@@ -92,7 +92,8 @@ pub(super) fn strip_depth(
 pub struct CarterStrip {
     /// Half-length a_j along the rolling direction, m.
     pub half_length: f64,
-    /// Hertz pressure on the strip's centre line p_j, Pa.
+    /// Peak pressure of the strip (on its centre line x = 0) p_j, Pa: the Hertz
+    /// ellipse's or a non-elliptic patch's own.
     pub pressure: f64,
     /// The strip's creepage at its centre `x = 0`, `(ξ - φ y_j, η)`.
     pub creepage: (f64, f64),

@@ -77,7 +77,7 @@ use patch::{finish, patch_into, problem, PatchTotals, Scratch};
 pub use patch::{
     patch_wear, PatchSample, PatchWear, SlipModel, WearSettings, CARTER_LATERAL_EXPONENT,
 };
-use quadrature::{bound_shape_at, deposit_regions, onset_fraction, Quadrature, TAIL_STEPS};
+use quadrature::{deposit_regions, onset_fraction, Quadrature, TAIL_STEPS};
 use shape::{shape_into, shape_problem};
 pub use shape::{PatchShape, SHAPE_NODES, SHAPE_ROW};
 

@@ -16,7 +16,8 @@ pub struct WearSettings {
     pub shear_modulus: f64,
     /// Combined Poisson's ratio.
     pub poisson: f64,
-    /// FASTSIM's traction bound (the wear always uses the Hertz pressure).
+    /// FASTSIM's traction bound (its shape along each strip; the pressure is the Hertz
+    /// ellipse's or, on a non-elliptic patch, the patch's own).
     pub bound: TractionBound,
     /// FASTSIM's grid.
     pub grid: Grid,

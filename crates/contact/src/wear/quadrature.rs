@@ -26,7 +26,7 @@ fn shape_mean(lo: f64, hi: f64) -> f64 {
 
 /// Shape G(u) of FASTSIM's traction bound along a strip: `1 - u²` or `sqrt(1 - u²)`.
 #[inline]
-pub(super) fn bound_shape_at(bound: TractionBound, u: f64) -> f64 {
+fn bound_shape(bound: TractionBound, u: f64) -> f64 {
     let q = (1.0 - u * u).max(0.0);
     match bound {
         TractionBound::Parabolic => q,
@@ -60,8 +60,7 @@ fn pressure_bound_slope(bound: TractionBound, lo: f64, hi: f64) -> f64 {
 /// steep near the trailing edge, above all for the elliptic bound.
 #[inline]
 fn bound_correction(bound: TractionBound, lo: f64, hi: f64, mean: f64) -> f64 {
-    mean * (bound_shape_at(bound, lo) - bound_shape_at(bound, hi))
-        + pressure_bound_slope(bound, lo, hi)
+    mean * (bound_shape(bound, lo) - bound_shape(bound, hi)) + pressure_bound_slope(bound, lo, hi)
 }
 
 /// Quadrature of the Hertz pressure along the strips for one FASTSIM grid, shared by all
@@ -156,7 +155,7 @@ impl Quadrature {
             tail_du[m] = up - u;
             tail_mean[m] = mean_of(u, up);
             tail_corr[m] = bound_correction(bound, u, up, tail_mean[m]);
-            tail_bound[m] = bound_shape_at(bound, u);
+            tail_bound[m] = bound_shape(bound, u);
         }
         let v: Vec<f64> = (0..ny)
             .map(|j| -1.0 + (2 * j + 1) as f64 / ny as f64)
@@ -168,7 +167,7 @@ impl Quadrature {
             .iter()
             .map(|q| q.powf(CARTER_LATERAL_EXPONENT))
             .collect();
-        let bound_node: Vec<f64> = u.iter().map(|&u| bound_shape_at(bound, u)).collect();
+        let bound_node: Vec<f64> = u.iter().map(|&u| bound_shape(bound, u)).collect();
         let bound_strip = match bound {
             TractionBound::Parabolic => qy.clone(),
             TractionBound::Elliptic => sqrt_qy.clone(),
@@ -241,7 +240,7 @@ pub(super) fn onset_fraction(
         let ty = t_up.1
             - p.eta * p.inv_l2 * (up - u) * aj
             - p.phi * p.inv_l3 * 0.5 * aj * aj * (up * up - u * u);
-        (tx * tx + ty * ty).sqrt() - gj * bound_shape_at(bound, u)
+        (tx * tx + ty * ty).sqrt() - gj * bound_shape(bound, u)
     };
     // Bracket: stick at `up` (excess <= 0), slip at `lo` (> 0).
     let (mut a, mut fa) = (up, excess(up).min(0.0));

@@ -118,6 +118,7 @@ impl PatchShape {
             shape.half_length.reverse();
             shape.pressure.reverse();
         }
+        shape.validate()?;
         Ok(shape)
     }
 
@@ -285,21 +286,14 @@ pub(super) fn shape_into(
     quad: &Quadrature,
     scratch: &mut Scratch,
 ) -> Result<PatchTotals> {
-    if set.slip_model != SlipModel::Carter {
-        return Err(ContactError::InvalidArgument {
-            name: "slip_model",
-            value: f64::NAN,
-            reason: "non-elliptic patches take the carter slip model only (the others read \
-                     FASTSIM's cells on the Hertz ellipse)",
-        });
-    }
+    // (Only the carter slip model: `WearSamples::check` refuses the others.)
     let (nx, ny) = (quad.nx, quad.ny);
     // FASTSIM's bound along each strip: the shape G(u) of `set.bound`, the whole carrying
     // μN. Elliptic: μ p itself. Parabolic: its peak on strip j proportional to a_j p_j,
     // which for a Kik–Piotrowski strip is its virtual penetration (the pressure of
     // Kalker's simplified theory); on an ellipse this is Kalker's own
     // g0 (1 - x²/a² - y²/b²).
-    let g_sum: f64 = (0..nx).map(|i| bound_shape_at(set.bound, quad.u[i])).sum();
+    let g_sum = quad.bound_x; // Σ_i G(u_i) over a strip's cells
     let mut a_max: f64 = 0.0;
     let mut a2p = 0.0;
     for j in 0..ny {

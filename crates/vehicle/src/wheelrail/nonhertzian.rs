@@ -70,10 +70,10 @@ pub(super) fn entries(
             .into_iter()
             .max_by(|a, b| a.patch.normal_force.total_cmp(&b.patch.normal_force));
         per_side[0] = entry(row, side, dz, &primary, poisson)?;
-        shapes[side][0] = shape(&primary)?;
+        shapes[side][0] = shape(row, side, &primary)?;
         per_side[1] = match second {
             Some(sp) => {
-                shapes[side][1] = shape(&sp)?;
+                shapes[side][1] = shape(row, side, &sp)?;
                 entry(row, side, dz, &sp, poisson)?
             }
             None => {
@@ -86,11 +86,12 @@ pub(super) fn entries(
     Ok((e, shapes))
 }
 
-/// The shape of one patch along its wheel's profile coordinate.
-fn shape(sp: &SectionPatch) -> Result<PatchShape, String> {
+/// The shape of one patch along its wheel's profile coordinate (checked).
+fn shape(row: &WheelsetContact, side: usize, sp: &SectionPatch) -> Result<PatchShape, String> {
     let w = &sp.section.wheel_y;
     let direction = if w[w.len() - 1] >= w[0] { 1.0 } else { -1.0 };
-    PatchShape::from_patch(&sp.patch, direction).map_err(|e| format!("patch shape: {e}"))
+    PatchShape::from_patch(&sp.patch, direction)
+        .map_err(|e| format!("y = {:.2} mm, side {side}: patch shape: {e}", row.y * 1e3))
 }
 
 /// The fields of one patch found at vertical approach `dz`.
