@@ -99,7 +99,7 @@ def test_out_naming_a_file_is_refused(tmp_path, capsys):
 def test_a_corrupt_checkpoint_names_the_folder_without_numpy_advice(tmp_path, capsys):
     where = tmp_path / store.CHECKPOINT
     where.mkdir()
-    (where / "config.json").write_text(json.dumps(config.Cycle.quick().to_dict()))
+    (where / "config.json").write_text(json.dumps(config.Cycle.quick().written()))
     (where / "step-00001.npz").write_bytes(b"not a checkpoint")
     assert main(["cycle", "--quick", "--out", str(tmp_path)]) == 2
     line = one_error_line(capsys, "step-00001.npz")
@@ -109,7 +109,7 @@ def test_a_corrupt_checkpoint_names_the_folder_without_numpy_advice(tmp_path, ca
 def test_a_checkpoint_of_another_cycle_or_version_is_refused(tmp_path, capsys):
     where = tmp_path / store.CHECKPOINT
     where.mkdir()
-    (where / "config.json").write_text(json.dumps(config.Cycle.paper().to_dict()))
+    (where / "config.json").write_text(json.dumps(config.Cycle.paper().written()))
     assert main(["cycle", "--quick", "--out", str(tmp_path)]) == 2
     one_error_line(capsys, "another configuration", "--out")
     (tmp_path / "checkpoint.npz").write_bytes(b"old")

@@ -364,7 +364,9 @@ def test_run_ids_are_stable_and_depend_on_the_configuration_only():
 
 def test_config_round_trip_through_json():
     r = spec({"base": {"cars": ["unpowered"], "unpowered": {"primary_kx": 1e7}}}).runs()[0]
-    assert config_from_json(json.loads(json.dumps(config_to_json(r.config)))) == r.config
+    # As a run writes it: the wear scale it applies written out (the same run).
+    back = config_from_json(json.loads(json.dumps(config_to_json(r.config))))
+    assert back == r.config.resolved()
 
 
 def test_monte_carlo_is_reproducible_and_parameters_are_independent_streams():
